@@ -1,0 +1,106 @@
+cmake_minimum_required(VERSION 3.25)
+project(Gz VERSION 0.1.0 DESCRIPTION "SIMD data-oriented CPU shading engine" LANGUAGES CXX)
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+    set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+option(GZ_NATIVE "Build every target with -march=native (binaries then run only on this CPU)" OFF)
+option(GZ_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(GZ_BUILD_BENCH "Build the Google Benchmark programs" ON)
+
+# --- Dependencies (Debian 12 packages; ./setup.sh installs them) -------------------------------
+# xsimd 8.1's exported target links `xtl`; Debian's xtl-dev provides it, otherwise stand in an
+# empty target (xsimd uses xtl only for xtl::xcomplex, which Gz does not).
+find_package(xtl QUIET)
+if(NOT TARGET xtl)
+    add_library(xtl INTERFACE IMPORTED)
+endif()
+find_package(xsimd REQUIRED)
+find_package(glm REQUIRED)
+find_package(TBB REQUIRED)
+find_package(Threads REQUIRED)
+
+# --- Flags shared by every Gz target ------------------------------------------------------------
+add_library(gz_options INTERFACE)
+target_compile_options(gz_options INTERFACE
+    -Wall -Wextra -Wpedantic -Wno-unused-parameter
+    # Bit-exactness between the 8-lane kernels and their scalar twin: the compiler may not fuse
+    # a*b+c on its own; kernels call madd(), which is an explicit FMA where the ISA has one.
+    -ffp-contract=off
+    -fno-math-errno)
+if(GZ_NATIVE)
+    target_compile_options(gz_options INTERFACE -march=native)
+endif()
+
+# --- Kernels: one source, built once per ISA level ----------------------------------------------
+# Each kernels_<isa>.cpp includes the lane vocabulary and the kernel templates inside namespace
+# gz::<isa>, so no inline function built with -mavx2 can be merged with its baseline twin.
+add_library(gz_kernels_avx2 OBJECT engine/src/kernels_avx2.cpp)
+add_library(gz_kernels_sse2 OBJECT engine/src/kernels_sse2.cpp)
+foreach(k gz_kernels_avx2 gz_kernels_sse2)
+    target_include_directories(${k} PRIVATE ${PROJECT_SOURCE_DIR} engine/include engine/src)
+    target_link_libraries(${k} PRIVATE gz_options xsimd)
+    set_target_properties(${k} PROPERTIES POSITION_INDEPENDENT_CODE ON)
+endforeach()
+if(NOT GZ_NATIVE)
+    target_compile_options(gz_kernels_avx2 PRIVATE -mavx2 -mfma)
+endif()
+
+# --- The engine (no image or mesh-file I/O: unit tests link only this) -------------------------
+add_library(gz_engine STATIC
+    simd/cpu.cpp
+    engine/src/dispatch.cpp
+    engine/src/embed.cpp
+    engine/src/frame.cpp
+    engine/src/gz.cpp
+    engine/src/image.cpp
+    engine/src/script.cpp
+    engine/src/setup.cpp
+    engine/src/tris.cpp
+    $<TARGET_OBJECTS:gz_kernels_avx2>
+    $<TARGET_OBJECTS:gz_kernels_sse2>)
+target_include_directories(gz_engine
+    PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/engine/include>
+    PRIVATE ${PROJECT_SOURCE_DIR} engine/src)
+target_link_libraries(gz_engine PUBLIC glm::glm PRIVATE gz_options TBB::tbb Threads::Threads)
+add_library(Gz::engine ALIAS gz_engine)
+
+# --- I/O: OpenImageIO writes images, assimp reads meshes ---------------------------------------
+# OpenImageIO through pkg-config: Debian 12's CMake export of it names files of other packages
+# (/usr/bin/iconvert, PyImath, /usr/include/opencv4) and fails unless those are installed.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(OpenImageIO REQUIRED IMPORTED_TARGET OpenImageIO)
+find_package(assimp REQUIRED)
+add_library(gz_io STATIC engine/src/image_io.cpp engine/src/mesh_import.cpp)
+target_include_directories(gz_io PRIVATE ${PROJECT_SOURCE_DIR} engine/src)
+target_link_libraries(gz_io PUBLIC gz_engine PRIVATE gz_options PkgConfig::OpenImageIO
+    assimp::assimp)
+add_library(Gz::io ALIAS gz_io)
+
+# --- Programs -----------------------------------------------------------------------------------
+add_executable(gzrender engine/cli/gzrender.cpp)
+target_include_directories(gzrender PRIVATE ${PROJECT_SOURCE_DIR} engine/src)
+target_link_libraries(gzrender PRIVATE gz_io gz_options)
+
+add_executable(gz_embed_example engine/examples/embed_example.cpp)
+target_link_libraries(gz_embed_example PRIVATE gz_engine gz_options)
+
+add_executable(gz_teapot_gen data/teapot_gen.cpp)
+target_link_libraries(gz_teapot_gen PRIVATE gz_options)
+
+if(GZ_BUILD_TESTS)
+    enable_testing()
+    add_subdirectory(tests)
+endif()
+if(GZ_BUILD_BENCH)
+    find_package(benchmark QUIET)
+    if(benchmark_FOUND)
+        add_subdirectory(bench)
+    endif()
+endif()

@@ -1,0 +1,51 @@
+// The shading kernel alone, on L1-resident fragments: scalar twin vs wide lanes, by light count.
+#include <gz/shade.h>
+
+#include <benchmark/benchmark.h>
+
+#include <cmath>
+#include <random>
+#include <vector>
+
+namespace {
+
+void shade(benchmark::State& state, gz::Backend backend, gz::Projection projection) {
+    const int lights = int(state.range(0));
+    constexpr size_t n = 1024; // 1024 fragments * 12 arrays * 4 B = 48 KiB: L1/L2 resident
+    std::mt19937 rng(7);
+    std::uniform_real_distribution<float> u(-1.f, 1.f), c(0.f, 1.f);
+    std::vector<float> in[9], out[3];
+    for (auto& v : in) v.resize(n);
+    for (auto& v : out) v.resize(n);
+    for (size_t i = 0; i < n; ++i) {
+        for (int k = 0; k < 3; ++k) in[k][i] = u(rng);
+        for (int k = 3; k < 6; ++k) in[k][i] = c(rng);
+        in[6][i] = u(rng), in[7][i] = u(rng), in[8][i] = -5.f + u(rng);
+    }
+    std::vector<gz::Light> ls;
+    for (int i = 0; i < lights; ++i)
+        ls.push_back({{std::cos(float(i)), -1.f, std::sin(float(i))}, {0.9f, 0.8f, 0.7f}});
+    const gz::FragmentsIn fin{in[0].data(), in[1].data(), in[2].data(), in[3].data(), in[4].data(),
+                              in[5].data(), in[6].data(), in[7].data(), in[8].data(), n};
+    const gz::ColorsOut fout{out[0].data(), out[1].data(), out[2].data()};
+    for (auto _ : state) {
+        gz::shadeFragments(fin, ls, {0.1f, 0.3f, 0.6f, 3.f}, projection, fout, backend);
+        benchmark::DoNotOptimize(out[0].data());
+        benchmark::ClobberMemory();
+    }
+    state.counters["fragments/s"] =
+        benchmark::Counter(double(n) * state.iterations(), benchmark::Counter::kIsRate);
+}
+
+} // namespace
+
+BENCHMARK_CAPTURE(shade, scalar_persp, gz::Backend::Scalar, gz::Projection::Perspective)
+    ->Arg(1)
+    ->Arg(3)
+    ->Arg(8);
+BENCHMARK_CAPTURE(shade, simd_persp, gz::Backend::Simd, gz::Projection::Perspective)
+    ->Arg(1)
+    ->Arg(3)
+    ->Arg(8);
+BENCHMARK_CAPTURE(shade, scalar_ortho, gz::Backend::Scalar, gz::Projection::Orthographic)->Arg(3);
+BENCHMARK_CAPTURE(shade, simd_ortho, gz::Backend::Simd, gz::Projection::Orthographic)->Arg(3);

@@ -1,0 +1,131 @@
+// gz/gz.h — the Gz facade: an OpenGL-like immediate API over a tiled SIMD shading engine.
+//
+// Conventions (every one is tested):
+// - Transforms are OpenGL's, computed with GLM in double precision: lookAt = gluLookAt (and it
+//   resets the model matrix to identity), orthographic = glOrtho, perspective = gluPerspective
+//   (fovy in degrees). translate / rotate (degrees about an axis) / scale post-multiply the model
+//   matrix; pushMatrix / popMatrix / loadIdentity act on it.
+// - Normals go to eye space by the inverse transpose of the upper 3x3 of view*model and are then
+//   normalized; a zero normal stays zero and gets ambient light only.
+// - Lights are directional: addLight(direction, color) takes the world-space direction the light
+//   travels; at each draw it is turned into eye space by the view matrix, L = -normalize(dir).
+// - Lighting, per light with color I: kA*c + sum[clamp(kD*I*max(N.L,0), 0, 1)
+//   + (N.L > 0 ? clamp(kS*I*max(R.V,0)^s, 0, 1) : 0)], R = 2(N.L)N - L, V the unit direction to
+//   the eye: (0,0,1) under orthographic projection, -normalize(P_eye) under perspective. RGB is
+//   lit; alpha is interpolated and carried. GZ_GOURAUD lights vertices and interpolates the
+//   unclamped results; GZ_PHONG interpolates normals and lights each fragment.
+// - Raster: pixel (x, y) is sampled at its center (x+0.5, y+0.5) with y down from the top row;
+//   vertices snap to 1/256 pixel; the top-left fill rule makes triangles that share an edge cover
+//   each pixel exactly once. Interpolation is perspective-correct; depth is linear in screen
+//   space. Triangles are clipped to the near and far planes; there is no back-face culling.
+// - Depth as this API sees it is NDC z negated: larger is nearer, the view volume spans [-1, 1].
+//   clearDepth(d) fills the buffer with d in those units (default -1), so clearDepth(-100) lies
+//   behind everything. The depth test keeps a fragment when it is strictly nearer than the stored
+//   one (OpenGL's GL_LESS); with the test disabled fragments always land and depth is not written.
+//   Inside, depth is stored as that same float.
+// - Saved images have row 0 at the top; 8-bit files hold clamp(c, 0, 1) rounded to 0..255.
+//
+// Drawing is deferred: end() and drawMesh() run the vertex stage and triangle setup and bin the
+// triangles into 64x64 screen tiles; the tiles are shaded (in parallel, in submission order per
+// tile) when the frame is read (toImage), cleared, or when enough triangles are pending.
+#pragma once
+
+#include <gz/backend.h>
+#include <gz/image.h>
+#include <gz/mesh.h>
+
+#include <cstdint>
+#include <memory>
+#include <string>
+
+#include <glm/glm.hpp>
+
+namespace gz {
+
+enum GzBuffer : unsigned { GZ_COLOR_BUFFER = 1u, GZ_DEPTH_BUFFER = 2u };
+enum GzCapability : unsigned { GZ_DEPTH_TEST = 1u, GZ_LIGHTING = 2u };
+enum GzShadeModel : unsigned { GZ_GOURAUD = 0u, GZ_PHONG = 1u };
+enum GzPrimitive : unsigned { GZ_TRIANGLES = 0u };
+
+struct Options {
+    Backend backend = Backend::Simd;
+    Isa isa = Isa::Auto;
+    int threads = 0; // 0 = all hardware threads
+};
+
+struct FrameStats {
+    uint64_t triangles = 0; // triangles submitted (before clipping) since resetStats()
+    uint64_t fragments = 0; // fragments written (covered, in the frame, passing the depth test)
+};
+
+class Gz {
+  public:
+    explicit Gz(const Options& options = {});
+    ~Gz();
+    Gz(const Gz&) = delete;
+    Gz& operator=(const Gz&) = delete;
+
+    Isa isa() const; // the resolved ISA level
+    Backend backend() const;
+
+    // Frame: 1 <= width, height <= 8192. Resets the buffers to the clear values.
+    void initFrameSize(int width, int height);
+    void clearColor(const glm::vec4& rgba);
+    void clearDepth(float depth);
+    void clear(unsigned buffers = GZ_COLOR_BUFFER | GZ_DEPTH_BUFFER);
+
+    void enable(unsigned capabilities);
+    void disable(unsigned capabilities);
+    void shadeModel(GzShadeModel model);
+
+    void addLight(const glm::vec3& direction, const glm::vec3& color);
+    void clearLights();
+    void material(float kA, float kD, float kS, float s); // all >= 0 and finite
+
+    void lookAt(const glm::vec3& eye, const glm::vec3& center, const glm::vec3& up);
+    void orthographic(float l, float r, float b, float t, float n, float f);
+    void perspective(float fovyDegrees, float aspect, float n, float f);
+    void loadIdentity();
+    void pushMatrix();
+    void popMatrix(); // throws gz::Error on an empty stack
+    void translate(const glm::vec3& t);
+    void rotate(float degrees, const glm::vec3& axis);
+    void scale(const glm::vec3& s);
+
+    // Immediate mode: attributes go straight into the SoA batch; end() draws it. A vertex takes
+    // the latest normal and color given (default normal (0,0,1), color (1,1,1,1)).
+    void begin(GzPrimitive primitive);
+    void addVertex(const glm::vec3& position);
+    void addNormal(const glm::vec3& normal);
+    void addColor(const glm::vec4& rgba);
+    void end();
+
+    // Draws a whole mesh with the current state (no per-vertex calls).
+    void drawMesh(const Mesh& mesh);
+
+    // Finishes pending work and resolves the frame.
+    Image toImage();
+    // Depth buffer in API units (row 0 at the top), after finishing pending work.
+    std::vector<float> depthImage();
+    FrameStats stats(); // finishes pending work first
+    void resetStats();
+    // Finishes all pending triangles (toImage and clear do it too).
+    void finish();
+
+    // Matrices as set (for tests and tools): view, model (top of stack), projection.
+    const glm::dmat4& viewMatrix() const;
+    const glm::dmat4& modelMatrix() const;
+    const glm::dmat4& projectionMatrix() const;
+
+    // A copy of the whole context (state, matrices, lights and the frame) to return to later;
+    // `gzrender --repeat` re-renders a frame from one. Finishes pending work first.
+    struct Snapshot;
+    std::shared_ptr<const Snapshot> snapshot();
+    void restore(const Snapshot& s);
+
+  private:
+    struct Impl;
+    std::unique_ptr<Impl> impl_;
+};
+
+} // namespace gz

@@ -1,0 +1,37 @@
+// gz/mesh.h — triangle meshes as structure-of-arrays, and the error type of the Gz API.
+#pragma once
+
+#include <cstdint>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace gz {
+
+// Every Gz error: bad arguments, malformed files, I/O failures. what() is one line; errors about
+// a file start with "path:line: ".
+class Error : public std::runtime_error {
+  public:
+    using std::runtime_error::runtime_error;
+};
+
+// A triangle mesh in structure-of-arrays form, in object space. All attribute arrays have
+// vertexCount() entries. `indices` holds three vertex indices per triangle; empty means the
+// vertices are consecutive triples (the seed's triangle format).
+struct Mesh {
+    std::vector<float> x, y, z;    // positions
+    std::vector<float> nx, ny, nz; // normals (need not be unit length; zero = unlit, ambient only)
+    std::vector<float> r, g, b, a; // linear RGBA colors
+    std::vector<uint32_t> indices; // optional
+
+    size_t vertexCount() const { return x.size(); }
+    size_t triangleCount() const { return indices.empty() ? x.size() / 3 : indices.size() / 3; }
+    void reserve(size_t vertices);
+    void addVertex(float px, float py, float pz, float qx, float qy, float qz, float cr, float cg,
+                   float cb, float ca);
+    // Throws gz::Error unless every array has vertexCount() entries, the vertex count (without
+    // indices) or the index count is a multiple of 3, and every index is in range.
+    void validate() const;
+};
+
+} // namespace gz

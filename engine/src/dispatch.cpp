@@ -1,0 +1,41 @@
+// dispatch.cpp — picks the kernels for the running CPU.
+#include "kernels.h"
+
+#include "simd/cpu.h"
+
+#include <gz/mesh.h>
+
+namespace gz {
+
+Isa resolveIsa(Isa requested) {
+    if (requested != Isa::Auto) return requested;
+    return simd::cpuHasAvx2Fma() ? Isa::Avx2 : Isa::Baseline;
+}
+
+const Kernels& kernelsFor(Isa isa, Backend backend) {
+    bool wide = backend == Backend::Simd;
+    switch (resolveIsa(isa)) {
+    case Isa::Avx2:
+        if (!simd::cpuHasAvx2Fma()) throw Error("this CPU cannot run the AVX2+FMA kernels");
+        return wide ? avx2::wideKernels() : avx2::scalarKernels();
+    default:
+        return wide ? sse2::wideKernels() : sse2::scalarKernels();
+    }
+}
+
+const char* backendName(Backend b) {
+    return b == Backend::Simd ? "simd" : "scalar";
+}
+
+const char* isaName(Isa isa) {
+    switch (isa) {
+    case Isa::Avx2:
+        return "avx2";
+    case Isa::Baseline:
+        return "baseline";
+    default:
+        return "auto";
+    }
+}
+
+} // namespace gz

@@ -1,0 +1,346 @@
+// gz.cpp — the facade: OpenGL-like state, the matrix stack, and draws into the pipeline.
+#include <gz/gz.h>
+
+#include "frame.h"
+#include "kernels.h"
+#include "setup.h"
+#include "simd/cpu.h"
+#include "soa.h"
+
+#include <algorithm>
+#include <cmath>
+#include <thread>
+
+#include <glm/gtc/matrix_inverse.hpp>
+#include <glm/gtc/matrix_transform.hpp>
+#include <glm/gtc/type_ptr.hpp>
+
+namespace gz {
+namespace {
+
+struct LightSource {
+    glm::dvec3 direction; // world space, the way the light travels
+    glm::dvec3 color;
+};
+
+// Everything a snapshot restores besides the frame.
+struct State {
+    bool frameReady = false;
+    glm::vec4 clearColor{0.f, 0.f, 0.f, 1.f};
+    float clearDepth = -1.f;
+    unsigned caps = 0;
+    GzShadeModel shadeModel = GZ_GOURAUD;
+    std::vector<LightSource> lights;
+    float kA = 0.1f, kD = 0.5f, kS = 0.4f, s = 8.f;
+    glm::dmat4 view{1.0}, projection{1.0};
+    bool perspective = false;
+    std::vector<glm::dmat4> modelStack{glm::dmat4(1.0)}; // back() is the model matrix
+    FrameStats stats;
+};
+
+void copyMatrix(const glm::dmat4& m, float* out) {
+    const double* p = glm::value_ptr(m);
+    for (int i = 0; i < 16; ++i) out[i] = float(p[i]);
+}
+
+bool finite(const glm::vec3& v) {
+    return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z);
+}
+
+} // namespace
+
+struct Gz::Snapshot {
+    State state;
+    Frame frame;
+};
+
+struct Gz::Impl {
+    explicit Impl(const Options& o)
+        : options(o), isa(resolveIsa(o.isa)), kernels(&kernelsFor(isa, o.backend)),
+          arena(o.threads > 0 ? o.threads : tbb::task_arena::automatic) {}
+
+    Options options;
+    Isa isa;
+    const Kernels* kernels;
+    tbb::task_arena arena;
+    State st;
+    Frame frame;
+
+    // Immediate mode.
+    bool inBegin = false;
+    Mesh batch;
+    glm::vec3 normal{0.f, 0.f, 1.f};
+    glm::vec4 color{1.f, 1.f, 1.f, 1.f};
+
+    // Vertex stage buffers, kept between draws.
+    SoaPlanes<kVertexIn> vin;
+    SoaPlanes<kVertexOut> vout;
+
+    void finish() { st.stats.fragments += frame.render(*kernels, arena); }
+    void draw(const Mesh& mesh);
+    std::vector<LightK> eyeLights() const;
+};
+
+std::vector<LightK> Gz::Impl::eyeLights() const {
+    const glm::dmat3 view3(st.view);
+    std::vector<LightK> out;
+    for (const LightSource& l : st.lights) {
+        glm::dvec3 dir = view3 * l.direction;
+        const double len = glm::length(dir);
+        const glm::dvec3 L = len > 0 ? -dir / len : glm::dvec3(0.0);
+        out.push_back(LightK{float(L.x), float(L.y), float(L.z), float(st.kD * l.color.r),
+                             float(st.kD * l.color.g), float(st.kD * l.color.b),
+                             float(st.kS * l.color.r), float(st.kS * l.color.g),
+                             float(st.kS * l.color.b)});
+    }
+    return out;
+}
+
+void Gz::Impl::draw(const Mesh& mesh) {
+    if (!st.frameReady) throw Error("draw before initFrameSize");
+    mesh.validate();
+    const size_t n = mesh.vertexCount();
+    const size_t triangles = mesh.triangleCount();
+    st.stats.triangles += triangles;
+    if (triangles == 0) return;
+
+    // Vertex stage: SoA in, SoA out, whole vectors.
+    vin.resize(n);
+    vout.resize(n);
+    const std::vector<float>* planes[kVertexIn] = {&mesh.x,  &mesh.y, &mesh.z, &mesh.nx, &mesh.ny,
+                                                   &mesh.nz, &mesh.r, &mesh.g, &mesh.b,  &mesh.a};
+    VertexJob job{};
+    for (int p = 0; p < kVertexIn; ++p) {
+        std::copy(planes[p]->begin(), planes[p]->end(), vin.plane(p));
+        job.in[p] = vin.plane(p);
+    }
+    for (int p = 0; p < kVertexOut; ++p) job.out[p] = vout.plane(p);
+    job.count = vin.padded();
+    const glm::dmat4 mv = st.view * st.modelStack.back();
+    copyMatrix(st.projection * mv, job.mvp);
+    copyMatrix(mv, job.mv);
+    const glm::dmat3 nrm = glm::inverseTranspose(glm::dmat3(mv));
+    const double* np = glm::value_ptr(nrm);
+    for (int i = 0; i < 9; ++i) job.nrm[i] = float(np[i]);
+
+    const std::vector<LightK> lights = eyeLights();
+    const bool lighting = (st.caps & GZ_LIGHTING) != 0;
+    DrawStateK ds{};
+    ds.shade = ShadeParams{lights.data(), int(lights.size()), st.kA, st.s};
+    ds.mode = lighting && st.shadeModel == GZ_PHONG ? FragMode::Phong : FragMode::Color;
+    ds.depthTest = (st.caps & GZ_DEPTH_TEST) != 0;
+    ds.perspective = st.perspective;
+    job.gouraud = lighting && st.shadeModel == GZ_GOURAUD ? &ds.shade : nullptr;
+    job.perspective = st.perspective;
+    {
+        simd::FlushDenormals ftz;
+        kernels->vertexStage(job);
+    }
+
+    // Setup and binning, a bounded number of triangles pending at a time.
+    const float* const* vo = job.out;
+    const uint32_t* indices = mesh.indices.empty() ? nullptr : mesh.indices.data();
+    uint32_t state = frame.addState(ds, lights);
+    for (size_t first = 0; first < triangles; first += limits::kMaxPendingTriangles) {
+        const size_t count = std::min<size_t>(limits::kMaxPendingTriangles, triangles - first);
+        const size_t before = frame.pending().size();
+        setupTriangles(vo, indices, first, count, {frame.width(), frame.height(), state},
+                       frame.pending());
+        frame.bin(before);
+        if (frame.pending().size() >= size_t(limits::kMaxPendingTriangles)) {
+            finish();
+            state = frame.addState(ds, lights);
+        }
+    }
+}
+
+Gz::Gz(const Options& options) : impl_(std::make_unique<Impl>(options)) {}
+Gz::~Gz() = default;
+
+Isa Gz::isa() const {
+    return impl_->isa;
+}
+Backend Gz::backend() const {
+    return impl_->options.backend;
+}
+
+void Gz::initFrameSize(int width, int height) {
+    if (width < 1 || height < 1 || width > limits::kMaxFrameSize || height > limits::kMaxFrameSize)
+        throw Error("frame size must be 1.." + std::to_string(limits::kMaxFrameSize) +
+                    " pixels a side, got " + std::to_string(width) + "x" + std::to_string(height));
+    impl_->frame.resize(width, height);
+    impl_->st.frameReady = true;
+    const glm::vec4& c = impl_->st.clearColor;
+    const float rgba[4] = {c.r, c.g, c.b, c.a};
+    impl_->frame.clear(true, true, rgba, impl_->st.clearDepth);
+}
+
+void Gz::clearColor(const glm::vec4& rgba) {
+    impl_->st.clearColor = rgba;
+}
+void Gz::clearDepth(float depth) {
+    impl_->st.clearDepth = depth;
+}
+
+void Gz::clear(unsigned buffers) {
+    if (!impl_->st.frameReady) throw Error("clear before initFrameSize");
+    impl_->finish();
+    const glm::vec4& c = impl_->st.clearColor;
+    const float rgba[4] = {c.r, c.g, c.b, c.a};
+    impl_->frame.clear(buffers & GZ_COLOR_BUFFER, buffers & GZ_DEPTH_BUFFER, rgba,
+                       impl_->st.clearDepth);
+}
+
+void Gz::enable(unsigned caps) {
+    impl_->st.caps |= caps;
+}
+void Gz::disable(unsigned caps) {
+    impl_->st.caps &= ~caps;
+}
+void Gz::shadeModel(GzShadeModel model) {
+    impl_->st.shadeModel = model;
+}
+
+void Gz::addLight(const glm::vec3& direction, const glm::vec3& color) {
+    if (!finite(direction) || !finite(color))
+        throw Error("light direction and color must be finite");
+    impl_->st.lights.push_back({glm::dvec3(direction), glm::dvec3(color)});
+}
+void Gz::clearLights() {
+    impl_->st.lights.clear();
+}
+
+void Gz::material(float kA, float kD, float kS, float s) {
+    for (float v : {kA, kD, kS, s})
+        if (!(v >= 0.f) || !std::isfinite(v))
+            throw Error("material coefficients must be finite and >= 0");
+    impl_->st.kA = kA;
+    impl_->st.kD = kD;
+    impl_->st.kS = kS;
+    impl_->st.s = s;
+}
+
+void Gz::lookAt(const glm::vec3& eye, const glm::vec3& center, const glm::vec3& up) {
+    impl_->st.view = glm::lookAt(glm::dvec3(eye), glm::dvec3(center), glm::dvec3(up));
+    impl_->st.modelStack.back() = glm::dmat4(1.0);
+}
+
+void Gz::orthographic(float l, float r, float b, float t, float n, float f) {
+    if (l == r || b == t || n == f) throw Error("orthographic: empty view volume");
+    impl_->st.projection =
+        glm::ortho(double(l), double(r), double(b), double(t), double(n), double(f));
+    impl_->st.perspective = false;
+}
+
+void Gz::perspective(float fovyDegrees, float aspect, float n, float f) {
+    if (!(fovyDegrees > 0.f && fovyDegrees < 180.f) || !(aspect > 0.f) || !(n > 0.f) || !(f > n))
+        throw Error("perspective: expected 0 < fovy < 180, aspect > 0 and 0 < near < far");
+    impl_->st.projection =
+        glm::perspective(glm::radians(double(fovyDegrees)), double(aspect), double(n), double(f));
+    impl_->st.perspective = true;
+}
+
+void Gz::loadIdentity() {
+    impl_->st.modelStack.back() = glm::dmat4(1.0);
+}
+void Gz::pushMatrix() {
+    impl_->st.modelStack.push_back(impl_->st.modelStack.back());
+}
+void Gz::popMatrix() {
+    if (impl_->st.modelStack.size() <= 1) throw Error("popMatrix on an empty matrix stack");
+    impl_->st.modelStack.pop_back();
+}
+void Gz::translate(const glm::vec3& t) {
+    auto& m = impl_->st.modelStack.back();
+    m = glm::translate(m, glm::dvec3(t));
+}
+void Gz::rotate(float degrees, const glm::vec3& axis) {
+    if (glm::length(glm::dvec3(axis)) == 0.0) throw Error("rotate: zero axis");
+    auto& m = impl_->st.modelStack.back();
+    m = glm::rotate(m, glm::radians(double(degrees)), glm::dvec3(axis));
+}
+void Gz::scale(const glm::vec3& s) {
+    auto& m = impl_->st.modelStack.back();
+    m = glm::scale(m, glm::dvec3(s));
+}
+
+void Gz::begin(GzPrimitive primitive) {
+    if (primitive != GZ_TRIANGLES) throw Error("begin: only GZ_TRIANGLES is supported");
+    if (impl_->inBegin) throw Error("begin inside begin/end");
+    impl_->inBegin = true;
+    impl_->batch = Mesh{};
+}
+void Gz::addVertex(const glm::vec3& p) {
+    if (!impl_->inBegin) throw Error("addVertex outside begin/end");
+    const glm::vec3& n = impl_->normal;
+    const glm::vec4& c = impl_->color;
+    impl_->batch.addVertex(p.x, p.y, p.z, n.x, n.y, n.z, c.r, c.g, c.b, c.a);
+}
+void Gz::addNormal(const glm::vec3& n) {
+    impl_->normal = n;
+}
+void Gz::addColor(const glm::vec4& c) {
+    impl_->color = c;
+}
+void Gz::end() {
+    if (!impl_->inBegin) throw Error("end without begin");
+    impl_->inBegin = false;
+    Mesh batch = std::move(impl_->batch);
+    batch.x.resize(batch.x.size() / 3 * 3); // an incomplete last triangle is dropped, as in GL
+    for (auto* v : {&batch.y, &batch.z, &batch.nx, &batch.ny, &batch.nz, &batch.r, &batch.g,
+                    &batch.b, &batch.a})
+        v->resize(batch.x.size());
+    impl_->draw(batch);
+}
+
+void Gz::drawMesh(const Mesh& mesh) {
+    impl_->draw(mesh);
+}
+
+void Gz::finish() {
+    impl_->finish();
+}
+
+Image Gz::toImage() {
+    if (!impl_->st.frameReady) throw Error("toImage before initFrameSize");
+    impl_->finish();
+    return impl_->frame.resolve();
+}
+
+std::vector<float> Gz::depthImage() {
+    if (!impl_->st.frameReady) throw Error("depthImage before initFrameSize");
+    impl_->finish();
+    return impl_->frame.resolveDepth();
+}
+
+FrameStats Gz::stats() {
+    impl_->finish();
+    return impl_->st.stats;
+}
+void Gz::resetStats() {
+    impl_->finish();
+    impl_->st.stats = {};
+}
+
+std::shared_ptr<const Gz::Snapshot> Gz::snapshot() {
+    impl_->finish();
+    return std::make_shared<const Snapshot>(Snapshot{impl_->st, impl_->frame});
+}
+
+void Gz::restore(const Snapshot& s) {
+    impl_->finish();
+    impl_->st = s.state;
+    impl_->frame = s.frame;
+}
+
+const glm::dmat4& Gz::viewMatrix() const {
+    return impl_->st.view;
+}
+const glm::dmat4& Gz::modelMatrix() const {
+    return impl_->st.modelStack.back();
+}
+const glm::dmat4& Gz::projectionMatrix() const {
+    return impl_->st.projection;
+}
+
+} // namespace gz

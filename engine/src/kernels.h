@@ -1,0 +1,120 @@
+// kernels.h — the data the kernels consume and produce, and the table that picks them.
+//
+// The kernels (shade.inl, vertex.inl, raster.inl) are templates over a lane type; every
+// kernels_<isa>.cpp instantiates them at two widths (Wide and Scalar) for one ISA level. The
+// structs here are plain data with raw pointers only: they are shared by both ISA builds, so
+// they carry no inline code that could be merged between them.
+#pragma once
+
+#include <gz/backend.h>
+
+#include "pipeline_limits.h"
+
+#include <cstddef>
+#include <cstdint>
+
+namespace gz {
+
+// Interpolated per-vertex values, in this order, after the vertex stage.
+enum Varying : int { kR, kG, kB, kA, kNx, kNy, kNz, kEx, kEy, kEz, kVaryings };
+
+// One light as the kernels use it: L toward the light (unit, eye space) and kD*I, kS*I.
+struct LightK {
+    float lx, ly, lz;
+    float kdR, kdG, kdB;
+    float ksR, ksG, ksB;
+};
+
+struct ShadeParams {
+    const LightK* lights = nullptr;
+    int lightCount = 0;
+    float kA = 0, s = 0;
+};
+
+// The vertex stage: consumes object-space SoA attributes, produces clip positions and varyings.
+enum VertexIn : int { kInX, kInY, kInZ, kInNx, kInNy, kInNz, kInR, kInG, kInB, kInA, kVertexIn };
+enum VertexOut : int { kOutCx, kOutCy, kOutCz, kOutCw, kOutVaryings, kVertexOut = 4 + kVaryings };
+
+struct VertexJob {
+    const float* in[kVertexIn];
+    float* out[kVertexOut];
+    size_t count;                  // a multiple of 8; arrays 32-byte aligned
+    float mvp[16], mv[16], nrm[9]; // column-major; nrm = inverse transpose of mat3(mv)
+    const ShadeParams* gouraud;    // non-null: light the vertices (Gouraud)
+    bool perspective;              // V = -normalize(P_eye) instead of (0,0,1)
+};
+
+// An attribute plane: value(px, py) = a0 + dx*fx + dy*fy, fx = px - refX, fy = py - refY.
+struct Plane {
+    float a0, dx, dy;
+};
+
+// One triangle after setup (setup.h explains every field's units).
+struct TriSetup {
+    int32_t a[3], b[3]; // edge e covers pixel (px,py) when a*px + b*py + c >= 0
+    int64_t c[3];
+    int32_t minX, minY, maxX, maxY; // pixel bounds, inclusive, inside the frame
+    float refX, refY;
+    Plane depth, rw, q1, q2;                           // API depth, 1/w, lambda1/w1, lambda2/w2
+    float v0[kVaryings], d1[kVaryings], d2[kVaryings]; // v0, v1 - v0, v2 - v0
+    uint32_t state;
+};
+
+enum class FragMode : uint8_t { Color, Phong };
+
+// Per-draw state the fragment stage reads.
+struct DrawStateK {
+    ShadeParams shade;
+    FragMode mode;
+    bool depthTest;
+    bool perspective;
+};
+
+// The framebuffer's unit: one 4x2 stamp, each plane one 32-byte aligned vector.
+struct alignas(32) StampData {
+    float d[limits::kStampSize];
+    float r[limits::kStampSize], g[limits::kStampSize], b[limits::kStampSize],
+        a[limits::kStampSize];
+};
+
+struct TileJob {
+    StampData* stamps; // kStampsPerTile, row-major by stamp
+    int x0, y0;        // the tile's top-left pixel
+    int frameW, frameH;
+    const TriSetup* tris;
+    const uint32_t* ids; // the tile's triangles in submission order
+    size_t count;
+    const DrawStateK* states;
+};
+
+// The embedding API's job (gz/shade.h): shade `count` fragments held in SoA arrays.
+struct ShadeJob {
+    const float *nx, *ny, *nz, *px, *py, *pz, *r, *g, *b;
+    float *outR, *outG, *outB;
+    size_t count;
+    ShadeParams params;
+    bool perspective;
+};
+
+struct Kernels {
+    void (*vertexStage)(const VertexJob&);
+    uint64_t (*renderTile)(const TileJob&); // returns the fragments written
+    void (*shade)(const ShadeJob&);
+};
+
+// The resolved ISA for a request (Auto: AVX2+FMA where the CPU has it, else the baseline).
+Isa resolveIsa(Isa requested);
+// The kernels of a resolved ISA at the backend's width. Throws gz::Error for AVX2 on a CPU
+// without it.
+const Kernels& kernelsFor(Isa isa, Backend backend);
+
+namespace avx2 {
+const Kernels& wideKernels();
+const Kernels& scalarKernels();
+} // namespace avx2
+namespace sse2 {
+const Kernels& wideKernels();
+const Kernels& scalarKernels();
+} // namespace sse2
+
+} // namespace gz

@@ -1,0 +1,43 @@
+// pipeline_limits.h — every size and precision the pipeline is built around, in one place.
+#pragma once
+
+#include <cstdint>
+
+namespace gz::limits {
+
+// Screen tiles: 64x64 pixels (llvmpipe's TILE_ORDER 6). One tile's depth and color (80 KiB)
+// stays in L2 while its triangles are shaded.
+inline constexpr int kTileOrder = 6;
+inline constexpr int kTileSize = 1 << kTileOrder;
+
+// A stamp is 4x2 pixels: two 2x2 quads side by side, the 8 lanes of one wide step. The
+// framebuffer stores each stamp's 8 depths and 8 of each color channel contiguously.
+inline constexpr int kStampW = 4;
+inline constexpr int kStampH = 2;
+inline constexpr int kStampSize = kStampW * kStampH;
+inline constexpr int kStampsPerTileRow = kTileSize / kStampW;
+inline constexpr int kStampsPerTile = kTileSize * kTileSize / kStampSize;
+
+// Vertices snap to 1/256 pixel (8 sub-pixel bits).
+inline constexpr int kSubPixelBits = 8;
+inline constexpr int kSubPixel = 1 << kSubPixelBits;
+
+// Frames are at most 8192 pixels a side, and triangles are clipped to a guard band 4000 pixels
+// beyond the frame on every side. So snapped coordinates lie in [-2^20, 3*2^20) and an edge's
+// coefficients (differences of two coordinates) are below 2^22 in magnitude. Per tile, an edge
+// that is neither all-in nor all-out has |E| <= 2 * 2^22 * 63 < 2^30 at every pixel of the
+// tile (E in units of 1/256 pixel, see setup.h), so the per-stamp coverage test runs in int32
+// lanes; the triangle-level constants stay in int64.
+inline constexpr int kMaxFrameSize = 8192;
+inline constexpr float kGuardBandPixels = 4000.f;
+
+static_assert(kTileSize % kStampW == 0 && kTileSize % kStampH == 0);
+static_assert(kStampSize == 8, "the wide kernels and the framebuffer layout assume 8-pixel stamps");
+static_assert((int64_t(1) << 22) * 2 * (kTileSize - 1) < (int64_t(1) << 30));
+static_assert((kMaxFrameSize + int64_t(kGuardBandPixels)) * kSubPixel <= (int64_t(3) << 20));
+static_assert(int64_t(kGuardBandPixels) * kSubPixel <= (int64_t(1) << 20));
+
+// Triangles pending before the frame is rendered on its own (bounds the setup memory).
+inline constexpr int kMaxPendingTriangles = 1 << 16;
+
+} // namespace gz::limits

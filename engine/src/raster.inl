@@ -1,0 +1,146 @@
+// raster.inl — coverage and fragment shading of one tile (included by kernels_<isa>.cpp).
+//
+// Consumes: a tile's triangles after setup (in submission order) and their draw states.
+// Produces: the tile's depth and colors, stamp by stamp. Per triangle, each edge is classified
+// once against the covered stamp region in int64 (all-out: skip the triangle; all-in: drop the
+// edge); the remaining edges are stepped in int32 lanes. A wide step covers L::size lanes of a
+// 4x2 stamp: the depth test, interpolation, normalization, lighting and store all run on the
+// whole step under its mask.
+
+// Five half-planes per triangle and tile: the three edges and the frame's right and bottom
+// borders (stamps at the border reach past it). Each: value = a*px + b*py + c, covered if >= 0.
+inline constexpr int kRasterEdges = 5;
+
+// Integer min/max of this ISA's own (std::min/max instantiations would be shared between ISAs).
+inline constexpr int64_t minI(int64_t a, int64_t b) {
+    return a < b ? a : b;
+}
+inline constexpr int64_t maxI(int64_t a, int64_t b) {
+    return a > b ? a : b;
+}
+
+template <class L>
+inline typename L::F evalPlane(const Plane& p, typename L::F fx, typename L::F fy) {
+    using F = typename L::F;
+    return L::madd(F(p.dy), fy, L::madd(F(p.dx), fx, F(p.a0)));
+}
+
+template <class L, bool DepthTest, FragMode Mode, bool Perspective>
+uint64_t drawTriangle(const TriSetup& t, const DrawStateK& ds, const TileJob& tile) {
+    using F = typename L::F;
+    using I = typename L::I;
+    constexpr int W = L::size;
+    constexpr int steps = limits::kStampSize / W;
+
+    // The stamps the triangle's bounds touch inside this tile.
+    const int x0 = int(maxI(t.minX, tile.x0)) & ~(limits::kStampW - 1);
+    const int y0 = int(maxI(t.minY, tile.y0)) & ~(limits::kStampH - 1);
+    const int x1 = int(minI(t.maxX, tile.x0 + limits::kTileSize - 1));
+    const int y1 = int(minI(t.maxY, tile.y0 + limits::kTileSize - 1));
+    if (x0 > x1 || y0 > y1) return 0;
+    const int spanX = (x1 | (limits::kStampW - 1)) - x0; // last pixel column of the last stamp
+    const int spanY = (y1 | (limits::kStampH - 1)) - y0;
+
+    int64_t ea[kRasterEdges], eb[kRasterEdges], ec[kRasterEdges];
+    for (int e = 0; e < 3; ++e) ea[e] = t.a[e], eb[e] = t.b[e], ec[e] = t.c[e];
+    ea[3] = -1, eb[3] = 0, ec[3] = tile.frameW - 1; // px <= frameW - 1
+    ea[4] = 0, eb[4] = -1, ec[4] = tile.frameH - 1; // py <= frameH - 1
+
+    // Classify over the region; keep partial edges as int32 (pipeline_limits.h bounds them).
+    int32_t a[kRasterEdges], b[kRasterEdges], e0[kRasterEdges];
+    for (int e = 0; e < kRasterEdges; ++e) {
+        int64_t base = ea[e] * x0 + eb[e] * y0 + ec[e];
+        int64_t lo = base + minI(ea[e] * spanX, 0) + minI(eb[e] * spanY, 0);
+        int64_t hi = base + maxI(ea[e] * spanX, 0) + maxI(eb[e] * spanY, 0);
+        if (hi < 0) return 0;
+        bool allIn = lo >= 0;
+        a[e] = allIn ? 0 : int32_t(ea[e]);
+        b[e] = allIn ? 0 : int32_t(eb[e]);
+        e0[e] = allIn ? 0 : int32_t(base);
+    }
+    // Per-lane offsets of each edge inside a stamp.
+    alignas(32) int32_t laneOffset[kRasterEdges][limits::kStampSize];
+    for (int e = 0; e < kRasterEdges; ++e)
+        for (int k = 0; k < limits::kStampSize; ++k)
+            laneOffset[e][k] = a[e] * kStampLaneX[k] + b[e] * kStampLaneY[k];
+
+    const F refX(t.refX), refY(t.refY);
+    uint64_t written = 0;
+    int32_t rowValue[kRasterEdges];
+    for (int e = 0; e < kRasterEdges; ++e) rowValue[e] = e0[e];
+    for (int sy = y0; sy <= y1; sy += limits::kStampH) {
+        int32_t value[kRasterEdges];
+        for (int e = 0; e < kRasterEdges; ++e) value[e] = rowValue[e];
+        StampData* row =
+            tile.stamps + ((sy - tile.y0) / limits::kStampH) * limits::kStampsPerTileRow;
+        for (int sx = x0; sx <= x1; sx += limits::kStampW) {
+            StampData& st = row[(sx - tile.x0) / limits::kStampW];
+            for (int step = 0; step < steps; ++step) {
+                const int lane = step * W;
+                I edge = I(value[0]) + L::loadI(&laneOffset[0][lane]);
+                for (int e = 1; e < kRasterEdges; ++e)
+                    edge = edge | (I(value[e]) + L::loadI(&laneOffset[e][lane]));
+                auto mask = L::nonNegative(edge);
+                if (!L::any(mask)) continue;
+
+                F fx = (F(float(sx)) + L::load(&kStampLaneXf[lane])) - refX;
+                F fy = (F(float(sy)) + L::load(&kStampLaneYf[lane])) - refY;
+                F depth = evalPlane<L>(t.depth, fx, fy);
+                if constexpr (DepthTest) {
+                    F old = L::load(st.d + lane);
+                    mask = mask & (depth > old);
+                    if (!L::any(mask)) continue;
+                    L::store(st.d + lane, L::select(mask, depth, old));
+                }
+
+                // Perspective-correct barycentrics: lambda_i/w_i and 1/w are affine on screen.
+                F invW = F(1.f) / evalPlane<L>(t.rw, fx, fy);
+                F b1 = evalPlane<L>(t.q1, fx, fy) * invW;
+                F b2 = evalPlane<L>(t.q2, fx, fy) * invW;
+                auto varying = [&](int k) {
+                    return L::madd(b2, F(t.d2[k]), L::madd(b1, F(t.d1[k]), F(t.v0[k])));
+                };
+                F r = varying(kR), g = varying(kG), bl = varying(kB), al = varying(kA);
+                if constexpr (Mode == FragMode::Phong) {
+                    F nx = varying(kNx), ny = varying(kNy), nz = varying(kNz);
+                    normalize3<L>(nx, ny, nz);
+                    F vx(0.f), vy(0.f), vz(1.f);
+                    if constexpr (Perspective) {
+                        vx = F(0.f) - varying(kEx);
+                        vy = F(0.f) - varying(kEy);
+                        vz = F(0.f) - varying(kEz);
+                        normalize3<L>(vx, vy, vz);
+                    }
+                    lightPhong<L, Perspective>(ds.shade, nx, ny, nz, vx, vy, vz, r, g, bl);
+                }
+                L::store(st.r + lane, L::select(mask, r, L::load(st.r + lane)));
+                L::store(st.g + lane, L::select(mask, g, L::load(st.g + lane)));
+                L::store(st.b + lane, L::select(mask, bl, L::load(st.b + lane)));
+                L::store(st.a + lane, L::select(mask, al, L::load(st.a + lane)));
+                written += uint64_t(L::count(mask));
+            }
+            for (int e = 0; e < kRasterEdges; ++e) value[e] += a[e] * limits::kStampW;
+        }
+        for (int e = 0; e < kRasterEdges; ++e) rowValue[e] += b[e] * limits::kStampH;
+    }
+    return written;
+}
+
+template <class L, bool DepthTest>
+uint64_t drawTriangleMode(const TriSetup& t, const DrawStateK& ds, const TileJob& tile) {
+    if (ds.mode == FragMode::Color)
+        return drawTriangle<L, DepthTest, FragMode::Color, false>(t, ds, tile);
+    if (ds.perspective) return drawTriangle<L, DepthTest, FragMode::Phong, true>(t, ds, tile);
+    return drawTriangle<L, DepthTest, FragMode::Phong, false>(t, ds, tile);
+}
+
+template <class L> uint64_t renderTileKernel(const TileJob& tile) {
+    uint64_t written = 0;
+    for (size_t i = 0; i < tile.count; ++i) {
+        const TriSetup& t = tile.tris[tile.ids[i]];
+        const DrawStateK& ds = tile.states[t.state];
+        written += ds.depthTest ? drawTriangleMode<L, true>(t, ds, tile)
+                                : drawTriangleMode<L, false>(t, ds, tile);
+    }
+    return written;
+}

@@ -1,0 +1,193 @@
+#include "setup.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace gz {
+namespace {
+
+struct ClipVertex {
+    double p[4]; // clip-space x, y, z, w
+    double v[kVaryings];
+};
+
+constexpr int kClipPlanes = 6;
+constexpr int kMaxPolygon = 3 + kClipPlanes;
+
+// Signed distances to the clip planes (inside where >= 0): near, far, then the guard band.
+struct ClipPlanes {
+    double gx, gy; // guard band as a multiple of w in NDC
+    double distance(const ClipVertex& c, int plane) const {
+        const double x = c.p[0], y = c.p[1], z = c.p[2], w = c.p[3];
+        switch (plane) {
+        case 0:
+            return w + z;
+        case 1:
+            return w - z;
+        case 2:
+            return gx * w + x;
+        case 3:
+            return gx * w - x;
+        case 4:
+            return gy * w + y;
+        default:
+            return gy * w - y;
+        }
+    }
+};
+
+// The point where the edge from `in` (inside) to `out` crosses the plane. Always computed from
+// the inside end, so a shared edge clips to the same point in both its triangles.
+ClipVertex intersect(const ClipVertex& in, double dIn, const ClipVertex& out, double dOut) {
+    const double t = dIn / (dIn - dOut);
+    ClipVertex r;
+    for (int k = 0; k < 4; ++k) r.p[k] = in.p[k] + t * (out.p[k] - in.p[k]);
+    for (int k = 0; k < kVaryings; ++k) r.v[k] = in.v[k] + t * (out.v[k] - in.v[k]);
+    return r;
+}
+
+int64_t floorDiv(int64_t a, int64_t b) {
+    return a >= 0 ? a / b : -((-a + b - 1) / b);
+}
+
+// A plane through three (x, y, f) points, as a0 + dx (x - x0) + dy (y - y0).
+Plane planeOf(const double f[3], const double x[3], const double y[3]) {
+    const double dx1 = x[1] - x[0], dy1 = y[1] - y[0], dx2 = x[2] - x[0], dy2 = y[2] - y[0];
+    const double det = dx1 * dy2 - dx2 * dy1;
+    const double df1 = f[1] - f[0], df2 = f[2] - f[0];
+    return Plane{float(f[0]), float((df1 * dy2 - df2 * dy1) / det),
+                 float((df2 * dx1 - df1 * dx2) / det)};
+}
+
+class TriangleEmitter {
+  public:
+    TriangleEmitter(const SetupTarget& t, std::vector<TriSetup>& out) : target_(t), out_(out) {}
+
+    // Projects, snaps and sets up one clipped triangle (all w > 0).
+    void emit(const ClipVertex* v0, const ClipVertex* v1, const ClipVertex* v2) {
+        const ClipVertex* v[3] = {v0, v1, v2};
+        const double halfW = 0.5 * target_.width, halfH = 0.5 * target_.height;
+        int64_t X[3], Y[3];
+        double depth[3], invW[3];
+        for (int i = 0; i < 3; ++i) {
+            const double w = v[i]->p[3];
+            if (!(w > 0.0)) return;
+            invW[i] = 1.0 / w;
+            const double xs = (v[i]->p[0] * invW[i] + 1.0) * halfW;
+            const double ys = (1.0 - v[i]->p[1] * invW[i]) * halfH;
+            depth[i] = -v[i]->p[2] * invW[i];
+            if (!std::isfinite(xs) || !std::isfinite(ys) || !std::isfinite(depth[i])) return;
+            X[i] = std::llrint(xs * limits::kSubPixel);
+            Y[i] = std::llrint(ys * limits::kSubPixel);
+        }
+        int64_t area = (Y[0] - Y[1]) * (X[2] - X[0]) + (X[1] - X[0]) * (Y[2] - Y[0]);
+        if (area == 0) return;
+        if (area < 0) {
+            std::swap(v[1], v[2]);
+            std::swap(X[1], X[2]);
+            std::swap(Y[1], Y[2]);
+            std::swap(depth[1], depth[2]);
+            std::swap(invW[1], invW[2]);
+        }
+
+        TriSetup t;
+        // Pixels whose centers 256 px + 128 can lie inside the bounds.
+        const int64_t minX = std::min({X[0], X[1], X[2]}), maxX = std::max({X[0], X[1], X[2]});
+        const int64_t minY = std::min({Y[0], Y[1], Y[2]}), maxY = std::max({Y[0], Y[1], Y[2]});
+        t.minX = int32_t(std::max<int64_t>(floorDiv(minX - 128 + 255, 256), 0));
+        t.minY = int32_t(std::max<int64_t>(floorDiv(minY - 128 + 255, 256), 0));
+        t.maxX = int32_t(std::min<int64_t>(floorDiv(maxX - 128, 256), target_.width - 1));
+        t.maxY = int32_t(std::min<int64_t>(floorDiv(maxY - 128, 256), target_.height - 1));
+        if (t.minX > t.maxX || t.minY > t.maxY) return;
+
+        for (int e = 0; e < 3; ++e) {
+            const int i = (e + 1) % 3, j = (e + 2) % 3; // edge e is opposite vertex e
+            const int64_t a = Y[i] - Y[j], b = X[j] - X[i];
+            const bool topLeft = a > 0 || (a == 0 && b > 0);
+            const int64_t C = a * (128 - X[i]) + b * (128 - Y[i]) - (topLeft ? 0 : 1);
+            t.a[e] = int32_t(a);
+            t.b[e] = int32_t(b);
+            t.c[e] = floorDiv(C, 256);
+        }
+
+        double x[3], y[3];
+        for (int i = 0; i < 3; ++i) {
+            x[i] = double(X[i]) / limits::kSubPixel;
+            y[i] = double(Y[i]) / limits::kSubPixel;
+        }
+        t.refX = float(x[0] - 0.5);
+        t.refY = float(y[0] - 0.5);
+        const double q1[3] = {0.0, invW[1], 0.0}, q2[3] = {0.0, 0.0, invW[2]};
+        t.depth = planeOf(depth, x, y);
+        t.rw = planeOf(invW, x, y);
+        t.q1 = planeOf(q1, x, y);
+        t.q2 = planeOf(q2, x, y);
+        for (int k = 0; k < kVaryings; ++k) {
+            t.v0[k] = float(v[0]->v[k]);
+            t.d1[k] = float(v[1]->v[k] - v[0]->v[k]);
+            t.d2[k] = float(v[2]->v[k] - v[0]->v[k]);
+        }
+        t.state = target_.state;
+        out_.push_back(t);
+    }
+
+  private:
+    const SetupTarget& target_;
+    std::vector<TriSetup>& out_;
+};
+
+// Sutherland–Hodgman against every plane some vertex is outside of, then a fan.
+void clipAndEmit(const ClipVertex (&tri)[3], unsigned outsideMask, const ClipPlanes& planes,
+                 TriangleEmitter& emitter) {
+    ClipVertex bufA[kMaxPolygon], bufB[kMaxPolygon];
+    ClipVertex* poly = bufA;
+    ClipVertex* next = bufB;
+    int n = 3;
+    std::copy(tri, tri + 3, poly);
+    for (int plane = 0; plane < kClipPlanes && n >= 3; ++plane) {
+        if (!(outsideMask & (1u << plane))) continue;
+        int m = 0;
+        for (int i = 0; i < n; ++i) {
+            const ClipVertex& cur = poly[i];
+            const ClipVertex& nxt = poly[(i + 1) % n];
+            const double dc = planes.distance(cur, plane), dn = planes.distance(nxt, plane);
+            if (dc >= 0) {
+                next[m++] = cur;
+                if (dn < 0) next[m++] = intersect(cur, dc, nxt, dn);
+            } else if (dn >= 0) {
+                next[m++] = intersect(nxt, dn, cur, dc);
+            }
+        }
+        std::swap(poly, next);
+        n = m;
+    }
+    for (int i = 1; i + 1 < n; ++i) emitter.emit(&poly[0], &poly[i], &poly[i + 1]);
+}
+
+} // namespace
+
+void setupTriangles(const float* const* vertexOut, const uint32_t* indices, size_t first,
+                    size_t count, const SetupTarget& target, std::vector<TriSetup>& out) {
+    const ClipPlanes planes{1.0 + 2.0 * limits::kGuardBandPixels / target.width,
+                            1.0 + 2.0 * limits::kGuardBandPixels / target.height};
+    TriangleEmitter emitter(target, out);
+    for (size_t t = first; t < first + count; ++t) {
+        ClipVertex tri[3];
+        unsigned outside[3] = {0, 0, 0};
+        for (int k = 0; k < 3; ++k) {
+            const size_t vi = indices ? indices[3 * t + k] : 3 * t + k;
+            for (int c = 0; c < 4; ++c) tri[k].p[c] = vertexOut[kOutCx + c][vi];
+            for (int c = 0; c < kVaryings; ++c) tri[k].v[c] = vertexOut[kOutVaryings + c][vi];
+            for (int plane = 0; plane < kClipPlanes; ++plane)
+                if (!(planes.distance(tri[k], plane) >= 0)) outside[k] |= 1u << plane;
+        }
+        if (outside[0] & outside[1] & outside[2]) continue; // wholly outside one plane
+        const unsigned any = outside[0] | outside[1] | outside[2];
+        if (any == 0)
+            emitter.emit(&tri[0], &tri[1], &tri[2]);
+        else
+            clipAndEmit(tri, any, planes, emitter);
+    }
+}
+
+} // namespace gz

@@ -1,0 +1,152 @@
+// shade.inl — Phong lighting over lanes (included by kernels_<isa>.cpp, inside gz::GZ_ISA).
+//
+// Consumes: unit normals (or zero), the unit direction to the eye, base RGB, a light set.
+// Produces: lit RGB. Used by the vertex stage (Gouraud), the fragment stage (Phong) and the
+// embedding API, so all three compute the same bits.
+
+// a.b, summed x, then y, then z.
+template <class L>
+inline typename L::F dot3(typename L::F ax, typename L::F ay, typename L::F az, typename L::F bx,
+                          typename L::F by, typename L::F bz) {
+    return L::madd(az, bz, L::madd(ay, by, ax * bx));
+}
+
+// Scales (x, y, z) to unit length; a zero vector stays zero (its 1/0 lanes are masked away).
+template <class L> inline void normalize3(typename L::F& x, typename L::F& y, typename L::F& z) {
+    using F = typename L::F;
+    F len2 = dot3<L>(x, y, z, x, y, z);
+    auto nonZero = len2 > F(0.f);
+    F inv = F(1.f) / L::sqrt(len2);
+    x = L::select(nonZero, x * inv, F(0.f));
+    y = L::select(nonZero, y * inv, F(0.f));
+    z = L::select(nonZero, z * inv, F(0.f));
+}
+
+template <class L> inline typename L::F clamp01(typename L::F v) {
+    using F = typename L::F;
+    return L::min(L::max(v, F(0.f)), F(1.f));
+}
+
+// log2 of a positive normal float: exponent from the bits, mantissa m in [sqrt(1/2), sqrt(2)),
+// log2(m) = 2/ln2 * atanh(t), t = (m-1)/(m+1), |t| < 0.172: the odd series to t^9 is exact to
+// float precision (the next term is below 1e-9).
+template <class L> inline typename L::F log2Positive(typename L::F x) {
+    using F = typename L::F;
+    using I = typename L::I;
+    I bits = L::asInt(x);
+    I exponent = (bits >> 23) - I(127);
+    F m = L::asFloat((bits & I(0x007fffff)) | I(0x3f800000)); // [1, 2)
+    auto high = m > F(1.41421356f);
+    m = L::select(high, m * F(0.5f), m);
+    F e = L::toFloat(exponent) + L::select(high, F(1.f), F(0.f));
+    F t = (m - F(1.f)) / (m + F(1.f));
+    F t2 = t * t;
+    F p = L::madd(t2, F(0.32059889f), F(0.41219858f)); // 2/(9 ln2), 2/(7 ln2)
+    p = L::madd(t2, p, F(0.57707802f));                // 2/(5 ln2)
+    p = L::madd(t2, p, F(0.96179669f));                // 2/(3 ln2)
+    p = L::madd(t2, p, F(2.88539008f));                // 2/ln2
+    return L::madd(t, p, e);
+}
+
+// 2^y for y in [-126, 0] (clamped to it): y = n + f, n = round(y), |f| <= 1/2;
+// 2^f by its Taylor series to f^7 (error below 1e-8), 2^n from the exponent bits.
+template <class L> inline typename L::F exp2NonPositive(typename L::F y) {
+    using F = typename L::F;
+    using I = typename L::I;
+    y = L::min(L::max(y, F(-126.f)), F(0.f));
+    const F roundMagic(12582912.f); // 1.5 * 2^23: adding and subtracting it rounds to an integer
+    F n = (y + roundMagic) - roundMagic;
+    F f = y - n;
+    F p = L::madd(f, F(1.5252734e-5f), F(1.5403530e-4f)); // ln2^7/7!, ln2^6/6!
+    p = L::madd(f, p, F(1.3333558e-3f));                  // ln2^5/5!
+    p = L::madd(f, p, F(9.6181291e-3f));                  // ln2^4/4!
+    p = L::madd(f, p, F(5.5504109e-2f));                  // ln2^3/3!
+    p = L::madd(f, p, F(2.4022651e-1f));                  // ln2^2/2!
+    p = L::madd(f, p, F(6.9314718e-1f));                  // ln2
+    p = L::madd(f, p, F(1.f));
+    F scale = L::asFloat(L::shiftLeft(L::truncToInt(n) + I(127), 23));
+    return p * scale;
+}
+
+// x^s for x >= 0 and s >= 0, with 0^0 = 1 (as std::pow). Exact at x = 0; relative error about
+// 1e-7 * (1 + s) elsewhere.
+template <class L>
+inline typename L::F powNonNegative(typename L::F x, typename L::F s, typename L::F powOfZero) {
+    using F = typename L::F;
+    F lg = log2Positive<L>(L::max(x, F(1.17549435e-38f))); // FLT_MIN: keeps the bit trick valid
+    return L::select(x > F(0.f), exp2NonPositive<L>(lg * s), powOfZero);
+}
+
+// The lighting equation (gz/gz.h): rgb in is the base color c, rgb out the lit color.
+// Perspective selects V = (vx, vy, vz); otherwise V = (0, 0, 1) and R.V = R.z.
+template <class L, bool Perspective>
+inline void lightPhong(const ShadeParams& sp, typename L::F nx, typename L::F ny, typename L::F nz,
+                       typename L::F vx, typename L::F vy, typename L::F vz, typename L::F& r,
+                       typename L::F& g, typename L::F& b) {
+    using F = typename L::F;
+    const F kA(sp.kA), s(sp.s), powOfZero(sp.s == 0.f ? 1.f : 0.f), zero(0.f);
+    F outR = r * kA, outG = g * kA, outB = b * kA;
+    for (int i = 0; i < sp.lightCount; ++i) {
+        const LightK& l = sp.lights[i];
+        F ndl = dot3<L>(nx, ny, nz, F(l.lx), F(l.ly), F(l.lz));
+        F diffuse = L::max(ndl, zero);
+        // R = 2(N.L)N - L
+        F twoNdl = ndl + ndl;
+        F rz = L::madd(twoNdl, nz, F(-l.lz));
+        F rdv;
+        if constexpr (Perspective) {
+            F rx = L::madd(twoNdl, nx, F(-l.lx));
+            F ry = L::madd(twoNdl, ny, F(-l.ly));
+            rdv = dot3<L>(rx, ry, rz, vx, vy, vz);
+        } else {
+            rdv = rz;
+        }
+        F specular = powNonNegative<L>(L::max(rdv, zero), s, powOfZero);
+        auto lit = ndl > zero; // no highlight on the side facing away from the light
+        outR = outR + clamp01<L>(diffuse * F(l.kdR));
+        outG = outG + clamp01<L>(diffuse * F(l.kdG));
+        outB = outB + clamp01<L>(diffuse * F(l.kdB));
+        outR = outR + L::select(lit, clamp01<L>(specular * F(l.ksR)), zero);
+        outG = outG + L::select(lit, clamp01<L>(specular * F(l.ksG)), zero);
+        outB = outB + L::select(lit, clamp01<L>(specular * F(l.ksB)), zero);
+    }
+    r = outR;
+    g = outG;
+    b = outB;
+}
+
+// The embedding API: shade job.count fragments; whole vectors first, then the remaining
+// fragments with the scalar twin (bit-identical, so the split does not show).
+template <class L, bool Perspective>
+inline void shadeSpan(const ShadeJob& j, size_t begin, size_t end) {
+    using F = typename L::F;
+    for (size_t i = begin; i < end; i += L::size) {
+        F nx = L::loadu(j.nx + i), ny = L::loadu(j.ny + i), nz = L::loadu(j.nz + i);
+        normalize3<L>(nx, ny, nz);
+        F vx(0.f), vy(0.f), vz(1.f);
+        if constexpr (Perspective) {
+            vx = F(0.f) - L::loadu(j.px + i);
+            vy = F(0.f) - L::loadu(j.py + i);
+            vz = F(0.f) - L::loadu(j.pz + i);
+            normalize3<L>(vx, vy, vz);
+        }
+        F r = L::loadu(j.r + i), g = L::loadu(j.g + i), b = L::loadu(j.b + i);
+        lightPhong<L, Perspective>(j.params, nx, ny, nz, vx, vy, vz, r, g, b);
+        L::storeu(j.outR + i, r);
+        L::storeu(j.outG + i, g);
+        L::storeu(j.outB + i, b);
+    }
+}
+
+template <class L, bool Perspective> void shadeFragments(const ShadeJob& j) {
+    size_t whole = j.count / L::size * L::size;
+    shadeSpan<L, Perspective>(j, 0, whole);
+    shadeSpan<Scalar, Perspective>(j, whole, j.count);
+}
+
+template <class L> void shadeKernel(const ShadeJob& j) {
+    if (j.perspective)
+        shadeFragments<L, true>(j);
+    else
+        shadeFragments<L, false>(j);
+}

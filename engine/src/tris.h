@@ -1,0 +1,38 @@
+// tris.h — the seed's triangle file: a triangle count T, then 3*T vertices, each
+// `x y z nx ny nz r g b a` (whitespace separated; `#` starts a comment to the end of the line).
+//
+// Consumes: bytes. Produces: a gz::Mesh without indices. Every malformed input is a gz::Error
+// "file:line: what was expected": a missing or non-numeric count, a negative count or one above
+// UINT32_MAX / 3, a word where a number belongs, NaN or Inf, a truncated file (including one
+// too small for its count: no allocation is sized from the count, only from the file size),
+// data after the last vertex, binary junk.
+#pragma once
+
+#include <gz/mesh.h>
+
+#include <string>
+#include <string_view>
+
+namespace gz {
+
+Mesh parseTris(std::string_view text, const std::string& file);
+Mesh loadTris(const std::string& path); // a missing or unreadable file is a gz::Error
+
+// Text helpers shared by the triangle-file and scene-script parsers, so both read numbers and
+// report bad tokens the same way.
+namespace text {
+
+// The whole file; a missing or unreadable file is a gz::Error "path: cannot read: reason".
+std::string readFile(const std::string& path);
+
+enum class NumberStatus { Ok, NotANumber, NotFinite };
+// The whole token as a float (std::from_chars syntax, plus an optional leading '+'). NaN, Inf
+// and values beyond the float range are NotFinite; values below it round to zero.
+NumberStatus parseNumber(std::string_view token, float& value);
+
+// A non-empty token for an error message: 'token' (shortened, non-ASCII bytes escaped), or
+// "binary data" when it holds control bytes.
+std::string describe(std::string_view token);
+
+} // namespace text
+} // namespace gz

@@ -1,0 +1,73 @@
+// vertex.inl — the vertex stage (included by kernels_<isa>.cpp, inside gz::GZ_ISA).
+//
+// Consumes: object-space positions, normals and colors (SoA, padded to a multiple of 8).
+// Produces: clip-space positions, and the varyings: colors (Gouraud-lit when asked), unit
+// eye-space normals, eye-space positions. L::size vertices per step, no tail.
+
+// m * (x, y, z, 1) for a column-major 4x4 m: row `row` of the product.
+template <class L>
+inline typename L::F transformRow(const float* m, int row, typename L::F x, typename L::F y,
+                                  typename L::F z) {
+    using F = typename L::F;
+    return L::madd(F(m[8 + row]), z,
+                   L::madd(F(m[4 + row]), y, L::madd(F(m[row]), x, F(m[12 + row]))));
+}
+
+// m * (x, y, z) for a column-major 3x3 m: row `row` of the product.
+template <class L>
+inline typename L::F transformRow3(const float* m, int row, typename L::F x, typename L::F y,
+                                   typename L::F z) {
+    using F = typename L::F;
+    return L::madd(F(m[6 + row]), z, L::madd(F(m[3 + row]), y, F(m[row]) * x));
+}
+
+template <class L, bool Light, bool Perspective> void vertexLoop(const VertexJob& j) {
+    using F = typename L::F;
+    for (size_t i = 0; i < j.count; i += L::size) {
+        F x = L::load(j.in[kInX] + i), y = L::load(j.in[kInY] + i), z = L::load(j.in[kInZ] + i);
+        for (int row = 0; row < 4; ++row)
+            L::store(j.out[kOutCx + row] + i, transformRow<L>(j.mvp, row, x, y, z));
+        F ex = transformRow<L>(j.mv, 0, x, y, z);
+        F ey = transformRow<L>(j.mv, 1, x, y, z);
+        F ez = transformRow<L>(j.mv, 2, x, y, z);
+
+        F inX = L::load(j.in[kInNx] + i), inY = L::load(j.in[kInNy] + i),
+          inZ = L::load(j.in[kInNz] + i);
+        F nx = transformRow3<L>(j.nrm, 0, inX, inY, inZ);
+        F ny = transformRow3<L>(j.nrm, 1, inX, inY, inZ);
+        F nz = transformRow3<L>(j.nrm, 2, inX, inY, inZ);
+        normalize3<L>(nx, ny, nz);
+
+        F r = L::load(j.in[kInR] + i), g = L::load(j.in[kInG] + i), b = L::load(j.in[kInB] + i);
+        if constexpr (Light) {
+            F vx(0.f), vy(0.f), vz(1.f);
+            if constexpr (Perspective) {
+                vx = F(0.f) - ex;
+                vy = F(0.f) - ey;
+                vz = F(0.f) - ez;
+                normalize3<L>(vx, vy, vz);
+            }
+            lightPhong<L, Perspective>(*j.gouraud, nx, ny, nz, vx, vy, vz, r, g, b);
+        }
+        float* const* out = j.out + kOutVaryings;
+        L::store(out[kR] + i, r);
+        L::store(out[kG] + i, g);
+        L::store(out[kB] + i, b);
+        L::store(out[kA] + i, L::load(j.in[kInA] + i));
+        L::store(out[kNx] + i, nx);
+        L::store(out[kNy] + i, ny);
+        L::store(out[kNz] + i, nz);
+        L::store(out[kEx] + i, ex);
+        L::store(out[kEy] + i, ey);
+        L::store(out[kEz] + i, ez);
+    }
+}
+
+template <class L> void vertexKernel(const VertexJob& j) {
+    if (!j.gouraud)
+        vertexLoop<L, false, false>(j);
+    else if (j.perspective)
+        vertexLoop<L, true, true>(j);
+    else
+        vertexLoop<L, true, false>(j);
+}

@@ -1,0 +1,194 @@
+// simd/lanes.h — the lane vocabulary the kernels are written in, at two widths.
+//
+// Include this only from a kernels_<isa>.cpp, after defining
+//   GZ_ISA      the namespace to build in (avx2 or sse2), and
+//   GZ_ISA_FMA  1 when the ISA has fused multiply-add.
+// It defines, in namespace gz::GZ_ISA:
+//   Wide    xsimd lanes: 8 floats under AVX2+FMA, 4 under the SSE2 baseline;
+//   Scalar  1 lane: float, int32_t, bool.
+// Both expose the same names with the same semantics, operation for operation, so a kernel
+// template instantiated with either computes bit-identical results per lane. In particular
+// madd(a, b, c) is one fused multiply-add at both widths when GZ_ISA_FMA, and a rounded multiply
+// then add at both widths otherwise (the build passes -ffp-contract=off so the compiler never
+// fuses on its own); min/max follow the SSE rule (the second operand when unordered).
+//
+// Everything lives in a per-ISA namespace so that inline code built with -mavx2 never meets its
+// baseline twin at link time.
+#ifndef GZ_ISA
+#error "simd/lanes.h is included from kernels_<isa>.cpp only"
+#endif
+
+#include <bit>
+#include <climits>
+#include <cmath>
+#include <cstdint>
+
+#include <immintrin.h>
+#include <xsimd/xsimd.hpp>
+
+namespace gz::GZ_ISA {
+
+// Pixel offsets of the 8 lanes of a 4x2 stamp: two 2x2 quads side by side.
+//   lane:  0 1 | 4 5
+//          2 3 | 6 7
+alignas(32) inline constexpr int32_t kStampLaneX[8] = {0, 1, 0, 1, 2, 3, 2, 3};
+alignas(32) inline constexpr int32_t kStampLaneY[8] = {0, 0, 1, 1, 0, 0, 1, 1};
+alignas(32) inline constexpr float kStampLaneXf[8] = {0, 1, 0, 1, 2, 3, 2, 3};
+alignas(32) inline constexpr float kStampLaneYf[8] = {0, 0, 1, 1, 0, 0, 1, 1};
+
+struct Wide {
+#if GZ_ISA_FMA
+    using Arch = xsimd::fma3<xsimd::avx2>;
+#else
+    using Arch = xsimd::sse2;
+#endif
+    using F = xsimd::batch<float, Arch>;
+    using I = xsimd::batch<int32_t, Arch>;
+    using M = xsimd::batch_bool<float, Arch>;
+    static constexpr int size = int(F::size);
+
+    static F load(const float* p) {
+        return F::load_aligned(p);
+    }
+    static F loadu(const float* p) {
+        return F::load_unaligned(p);
+    }
+    static I loadI(const int32_t* p) {
+        return I::load_aligned(p);
+    }
+    static void store(float* p, F v) {
+        v.store_aligned(p);
+    }
+    static void storeu(float* p, F v) {
+        v.store_unaligned(p);
+    }
+
+    static F madd(F a, F b, F c) {
+#if GZ_ISA_FMA
+        return xsimd::fma(a, b, c);
+#else
+        return a * b + c;
+#endif
+    }
+    static F min(F a, F b) {
+        return xsimd::min(a, b);
+    }
+    static F max(F a, F b) {
+        return xsimd::max(a, b);
+    }
+    static F sqrt(F a) {
+        return xsimd::sqrt(a);
+    }
+    static F select(M m, F a, F b) {
+        return xsimd::select(m, a, b);
+    }
+    static M mnot(M m) {
+        return ~m;
+    }
+
+    static F toFloat(I i) {
+        return xsimd::to_float(i);
+    }
+    static I truncToInt(F f) {
+        return xsimd::to_int(f);
+    }
+    static F asFloat(I i) {
+        return xsimd::bitwise_cast<F>(i);
+    }
+    static I asInt(F f) {
+        return xsimd::bitwise_cast<I>(f);
+    }
+    static I shiftLeft(I i, int n) {
+        return i << n;
+    }
+
+    // Lanes whose int is >= 0, as a float mask.
+    static M nonNegative(I i) {
+        auto b = i >= I(0);
+#if GZ_ISA_FMA
+        return M(_mm256_castsi256_ps(b));
+#else
+        return M(_mm_castsi128_ps(b));
+#endif
+    }
+    static unsigned bits(M m) {
+#if GZ_ISA_FMA
+        return unsigned(_mm256_movemask_ps(m));
+#else
+        return unsigned(_mm_movemask_ps(m));
+#endif
+    }
+    static bool any(M m) {
+        return bits(m) != 0;
+    }
+    static int count(M m) {
+        return std::popcount(bits(m));
+    }
+};
+
+struct Scalar {
+    using F = float;
+    using I = int32_t;
+    using M = bool;
+    static constexpr int size = 1;
+
+    static F load(const float* p) { return *p; }
+    static F loadu(const float* p) { return *p; }
+    static I loadI(const int32_t* p) { return *p; }
+    static void store(float* p, F v) { *p = v; }
+    static void storeu(float* p, F v) { *p = v; }
+
+    static F madd(F a, F b, F c) {
+#if GZ_ISA_FMA
+        return std::fma(a, b, c); // one vfmadd instruction under -mfma
+#else
+        return a * b + c;
+#endif
+    }
+    static F min(F a, F b) {
+        return a < b ? a : b;
+    } // minss: b when unordered
+    static F max(F a, F b) {
+        return a > b ? a : b;
+    } // maxss: b when unordered
+    static F sqrt(F a) {
+        return std::sqrt(a);
+    }
+    static F select(M m, F a, F b) {
+        return m ? a : b;
+    }
+    static M mnot(M m) {
+        return !m;
+    }
+
+    static F toFloat(I i) {
+        return F(i);
+    }
+    static I truncToInt(F f) {
+        return I(f);
+    }
+    static F asFloat(I i) {
+        return std::bit_cast<F>(i);
+    }
+    static I asInt(F f) {
+        return std::bit_cast<I>(f);
+    }
+    static I shiftLeft(I i, int n) {
+        return I(uint32_t(i) << n);
+    }
+
+    static M nonNegative(I i) {
+        return i >= 0;
+    }
+    static unsigned bits(M m) {
+        return m ? 1u : 0u;
+    }
+    static bool any(M m) {
+        return m;
+    }
+    static int count(M m) {
+        return m ? 1 : 0;
+    }
+};
+
+} // namespace gz::GZ_ISA

@@ -1,0 +1,30 @@
+include(GoogleTest)
+find_package(GTest REQUIRED)
+
+# The textbook reference: double precision, per pixel, sharing no code with the kernels.
+add_library(gz_reference STATIC reference/reference.cpp)
+target_include_directories(gz_reference PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(gz_reference PRIVATE gz_options)
+
+# Unit tests: the engine only (no OpenImageIO, no assimp), one binary.
+add_executable(gz_test
+    embed_test.cpp
+    image_test.cpp
+    kernel_test.cpp
+    raster_test.cpp
+    reference_test.cpp
+    render_test.cpp
+    script_test.cpp
+    transform_test.cpp
+    tris_test.cpp)
+target_include_directories(gz_test PRIVATE ${PROJECT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/engine/src)
+target_link_libraries(gz_test PRIVATE gz_engine gz_reference gz_options GTest::gtest GTest::gtest_main)
+target_compile_definitions(gz_test PRIVATE GZ_DATA_DIR="${PROJECT_SOURCE_DIR}/data"
+    GZ_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
+gtest_discover_tests(gz_test DISCOVERY_TIMEOUT 60)
+
+# Kernels that the scalar twin and the wide kernels must compute bit for bit live in the
+# kernel objects; this test keeps inline code of the AVX2 build from leaking out of gz::avx2.
+add_test(NAME odr_isolation
+    COMMAND ${CMAKE_COMMAND} -DNM=${CMAKE_NM} "-DOBJECTS=$<TARGET_OBJECTS:gz_kernels_avx2>"
+            -P ${CMAKE_CURRENT_SOURCE_DIR}/check_isa_symbols.cmake)

@@ -1,0 +1,341 @@
+// Lane-vs-scalar: every kernel, at every ISA level this CPU runs, must give the same bits at
+// its wide width as its 1-lane scalar twin, over random and edge-case inputs.
+#include "kernels.h"
+#include "reference/reference.h"
+#include "setup.h"
+#include "simd/cpu.h"
+#include "soa.h"
+
+#include <gtest/gtest.h>
+
+#include <bit>
+#include <cmath>
+#include <cstring>
+#include <limits>
+#include <random>
+#include <vector>
+
+namespace gz {
+namespace {
+
+struct IsaKernels {
+    const char* name;
+    const Kernels* wide;
+    const Kernels* scalar;
+};
+
+std::vector<IsaKernels> isaLevels() {
+    std::vector<IsaKernels> v{{"baseline", &sse2::wideKernels(), &sse2::scalarKernels()}};
+    if (simd::cpuHasAvx2Fma()) v.push_back({"avx2", &avx2::wideKernels(), &avx2::scalarKernels()});
+    return v;
+}
+
+bool sameBits(const std::vector<float>& a, const std::vector<float>& b) {
+    return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(float)) == 0;
+}
+
+size_t firstDifference(const std::vector<float>& a, const std::vector<float>& b) {
+    for (size_t i = 0; i < a.size(); ++i)
+        if (std::memcmp(&a[i], &b[i], sizeof(float)) != 0) return i;
+    return a.size();
+}
+
+// Fragments for the shading kernel: random, plus the edge cases the lighting must survive.
+struct Fragments {
+    std::vector<float> nx, ny, nz, px, py, pz, r, g, b;
+    void push(float x, float y, float z, float ex, float ey, float ez, float cr, float cg,
+              float cb) {
+        nx.push_back(x), ny.push_back(y), nz.push_back(z);
+        px.push_back(ex), py.push_back(ey), pz.push_back(ez);
+        r.push_back(cr), g.push_back(cg), b.push_back(cb);
+    }
+    size_t size() const { return nx.size(); }
+};
+
+Fragments makeFragments(uint32_t seed, size_t randomCount) {
+    std::mt19937 rng(seed);
+    std::uniform_real_distribution<float> u(-1.f, 1.f), c(0.f, 1.f);
+    Fragments f;
+    const float tiny = std::numeric_limits<float>::denorm_min();
+    // Zero-length, denormal-length, huge, tiny, back-facing and axis-aligned normals.
+    f.push(0, 0, 0, 0, 0, -5, 0.5f, 0.5f, 0.5f);
+    f.push(tiny, 0, 0, 0, 0, -5, 0.5f, 0.5f, 0.5f);
+    f.push(1e15f, 1e15f, 0, 0, 0, -5, 0.5f, 0.5f, 0.5f); // |n|^2 near float range
+    f.push(1e-15f, 0, -1e-15f, 0, 0, -5, 0.5f, 0.5f, 0.5f);
+    for (int axis = 0; axis < 3; ++axis)
+        for (float sign : {1.f, -1.f}) {
+            float n[3] = {0, 0, 0};
+            n[axis] = sign;
+            f.push(n[0], n[1], n[2], 0.1f, 0.2f, -3, 1, 1, 1);
+        }
+    // Grazing: N almost perpendicular to the first light's L = (0, 1, 0).
+    for (float e : {0.f, 1e-7f, -1e-7f, 1e-3f, -1e-3f}) f.push(1, e, 0, 0, 0, -2, 0.3f, 0.6f, 0.9f);
+    // Mirror direction exactly toward the viewer, so R.V = 1.
+    f.push(0, 0.70710678f, 0.70710678f, 0, 0, -1, 1, 1, 1);
+    for (size_t i = 0; i < randomCount; ++i)
+        f.push(u(rng), u(rng), u(rng), 3 * u(rng), 3 * u(rng), -1 - 4 * c(rng), c(rng), c(rng),
+               2 * c(rng));
+    return f;
+}
+
+struct ShadeCase {
+    std::vector<LightK> lights;
+    float kA, kD, kS, s;
+};
+
+// Lights along +y (so the grazing cases graze), behind the viewer, and in front of it.
+std::vector<ShadeCase> shadeCases() {
+    auto light = [](float x, float y, float z, float cr, float cg, float cb, float kD, float kS) {
+        const float len = std::sqrt(x * x + y * y + z * z);
+        return LightK{x / len, y / len, z / len, kD * cr, kD * cg,
+                      kD * cb, kS * cr, kS * cg, kS * cb};
+    };
+    std::vector<ShadeCase> cases;
+    for (float s : {0.f, 1.f, 3.f, 128.f}) {
+        ShadeCase c{{}, 0.1f, 0.3f, 0.6f, s};
+        c.lights.push_back(light(0, 1, 0, 1, 0.1f, 0.1f, c.kD, c.kS));
+        c.lights.push_back(light(0, 0, -1, 0.1f, 0.1f, 1, c.kD, c.kS)); // behind: toward -z
+        c.lights.push_back(light(1, 0.5f, 1, 0.1f, 1, 0.1f, c.kD, c.kS));
+        cases.push_back(c);
+    }
+    cases.push_back({{}, 0.2f, 0.7f, 0.9f, 10.f}); // no lights: ambient only
+    cases.push_back({{light(0, 1, 0, 4, 4, 4, 1, 1)}, 1.f, 1.f, 1.f, 2.f}); // terms clamp at 1
+    return cases;
+}
+
+std::vector<float> runShade(const Kernels& k, const Fragments& f, const ShadeCase& c, bool persp) {
+    std::vector<float> out(3 * f.size());
+    ShadeJob job{f.nx.data(),
+                 f.ny.data(),
+                 f.nz.data(),
+                 f.px.data(),
+                 f.py.data(),
+                 f.pz.data(),
+                 f.r.data(),
+                 f.g.data(),
+                 f.b.data(),
+                 out.data(),
+                 out.data() + f.size(),
+                 out.data() + 2 * f.size(),
+                 f.size(),
+                 ShadeParams{c.lights.data(), int(c.lights.size()), c.kA, c.s},
+                 persp};
+    simd::FlushDenormals ftz;
+    k.shade(job);
+    return out;
+}
+
+TEST(ShadeKernel, WideEqualsScalarBitForBit) {
+    const Fragments f = makeFragments(1, 4099); // not a multiple of 8: the tail path runs too
+    for (const IsaKernels& isa : isaLevels())
+        for (const ShadeCase& c : shadeCases())
+            for (bool persp : {false, true}) {
+                std::vector<float> wide = runShade(*isa.wide, f, c, persp);
+                std::vector<float> scalar = runShade(*isa.scalar, f, c, persp);
+                const size_t i = firstDifference(wide, scalar);
+                EXPECT_EQ(i, wide.size()) << isa.name << " s=" << c.s << " persp=" << persp
+                                          << " first differing output " << i;
+            }
+}
+
+// Both widths against the double-precision reference. The kernel's pow is exp2(s log2 x) with
+// polynomials good to ~1e-7 relative, so the error bound grows with s: 1e-6 * (1 + s) absolute
+// per term, and there are up to 2 terms per light.
+TEST(ShadeKernel, MatchesReference) {
+    const Fragments f = makeFragments(2, 2000);
+    for (const IsaKernels& isa : isaLevels())
+        for (const ShadeCase& c : shadeCases())
+            for (bool persp : {false, true}) {
+                std::vector<float> out = runShade(*isa.wide, f, c, persp);
+                std::vector<gzref::Light> lights;
+                for (const LightK& l : c.lights) {
+                    // Recover I from kD*I (kD > 0 in every case).
+                    lights.push_back(
+                        {{l.lx, l.ly, l.lz}, {l.kdR / c.kD, l.kdG / c.kD, l.kdB / c.kD}});
+                }
+                const gzref::Material m{c.kA, c.kD, c.kS, c.s};
+                const double tol = 1e-6 * (1 + c.s) * (1 + 2 * double(c.lights.size())) + 1e-6;
+                for (size_t i = 0; i < f.size(); ++i) {
+                    std::array<double, 3> v{0, 0, 1};
+                    if (persp) {
+                        const double len =
+                            std::sqrt(double(f.px[i]) * f.px[i] + double(f.py[i]) * f.py[i] +
+                                      double(f.pz[i]) * f.pz[i]);
+                        v = {-f.px[i] / len, -f.py[i] / len, -f.pz[i] / len};
+                    }
+                    // The denormal-length normal is zero under flush-to-zero: ambient only.
+                    std::array<double, 3> n{f.nx[i], f.ny[i], f.nz[i]};
+                    if (std::fpclassify(f.nx[i]) == FP_SUBNORMAL) n = {0, 0, 0};
+                    const auto ref = gzref::shade(n, v, {f.r[i], f.g[i], f.b[i]}, lights, m);
+                    for (int ch = 0; ch < 3; ++ch)
+                        ASSERT_NEAR(out[ch * f.size() + i], ref[ch], tol)
+                            << isa.name << " fragment " << i << " channel " << ch << " s=" << c.s
+                            << " persp=" << persp;
+                }
+            }
+}
+
+TEST(VertexKernel, WideEqualsScalarBitForBit) {
+    constexpr size_t n = 1024;
+    std::mt19937 rng(3);
+    std::uniform_real_distribution<float> u(-2.f, 2.f);
+    std::vector<float> in[kVertexIn];
+    for (auto& p : in) {
+        p.resize(n);
+        for (float& v : p) v = u(rng);
+    }
+    for (int k : {kInNx, kInNy, kInNz}) in[k][5] = 0.f; // one zero normal
+    LightK lights[2] = {{0, 1, 0, 0.3f, 0.03f, 0.03f, 0.6f, 0.06f, 0.06f},
+                        {0.6f, 0, 0.8f, 0.03f, 0.3f, 0.03f, 0.06f, 0.6f, 0.06f}};
+    const ShadeParams sp{lights, 2, 0.1f, 3.f};
+    float mvp[16], mv[16], nrm[9];
+    for (int i = 0; i < 16; ++i) mvp[i] = u(rng), mv[i] = u(rng);
+    for (int i = 0; i < 9; ++i) nrm[i] = u(rng);
+    for (const IsaKernels& isa : isaLevels())
+        for (bool light : {false, true})
+            for (bool persp : {false, true}) {
+                std::vector<float> outs[2];
+                for (int w = 0; w < 2; ++w) {
+                    SoaPlanes<kVertexIn> vin;
+                    SoaPlanes<kVertexOut> vout;
+                    vin.resize(n);
+                    vout.resize(n);
+                    VertexJob job{};
+                    for (int p = 0; p < kVertexIn; ++p) {
+                        std::copy(in[p].begin(), in[p].end(), vin.plane(p));
+                        job.in[p] = vin.plane(p);
+                    }
+                    for (int p = 0; p < kVertexOut; ++p) job.out[p] = vout.plane(p);
+                    job.count = n;
+                    std::copy(mvp, mvp + 16, job.mvp);
+                    std::copy(mv, mv + 16, job.mv);
+                    std::copy(nrm, nrm + 9, job.nrm);
+                    job.gouraud = light ? &sp : nullptr;
+                    job.perspective = persp;
+                    simd::FlushDenormals ftz;
+                    (w == 0 ? isa.wide : isa.scalar)->vertexStage(job);
+                    for (int p = 0; p < kVertexOut; ++p)
+                        outs[w].insert(outs[w].end(), vout.plane(p), vout.plane(p) + n);
+                }
+                EXPECT_TRUE(sameBits(outs[0], outs[1]))
+                    << isa.name << " light=" << light << " persp=" << persp
+                    << " first difference at " << firstDifference(outs[0], outs[1]);
+            }
+}
+
+// A tile rendered by both widths from the same triangles and the same prior contents.
+struct TileRun {
+    std::vector<StampData> stamps;
+    uint64_t written;
+};
+
+TileRun runTile(const Kernels& k, const std::vector<TriSetup>& tris, const DrawStateK& ds,
+                const std::vector<StampData>& initial, int frameW, int frameH) {
+    TileRun run{initial, 0};
+    std::vector<uint32_t> ids(tris.size());
+    for (size_t i = 0; i < ids.size(); ++i) ids[i] = uint32_t(i);
+    TileJob job{run.stamps.data(), 0, 0, frameW, frameH, tris.data(), ids.data(), ids.size(), &ds};
+    simd::FlushDenormals ftz;
+    run.written = k.renderTile(job);
+    return run;
+}
+
+bool sameStamps(const std::vector<StampData>& a, const std::vector<StampData>& b) {
+    return std::memcmp(a.data(), b.data(), a.size() * sizeof(StampData)) == 0;
+}
+
+// Random triangles in clip space (some crossing the near plane, the frame edges, the guard band)
+// with random varyings, through the shared setup into one 64x64 tile.
+std::vector<TriSetup> randomTriangles(uint32_t seed, int count, int frameW, int frameH) {
+    std::mt19937 rng(seed);
+    std::uniform_real_distribution<float> u(-1.3f, 1.3f), c(0.f, 1.f);
+    const size_t n = size_t(count) * 3;
+    std::vector<std::vector<float>> planes(kVertexOut, std::vector<float>(n));
+    for (size_t v = 0; v < n; ++v) {
+        const float w = 0.5f + 2 * c(rng);
+        planes[kOutCx][v] = u(rng) * w;
+        planes[kOutCy][v] = u(rng) * w;
+        planes[kOutCz][v] = u(rng) * w;
+        planes[kOutCw][v] = w;
+        for (int k = 0; k < kVaryings; ++k) planes[kOutVaryings + k][v] = 2 * c(rng) - 0.5f;
+    }
+    const float* ptrs[kVertexOut];
+    for (int p = 0; p < kVertexOut; ++p) ptrs[p] = planes[p].data();
+    std::vector<TriSetup> tris;
+    setupTriangles(ptrs, nullptr, 0, size_t(count), {frameW, frameH, 0}, tris);
+    return tris;
+}
+
+std::vector<DrawStateK> drawStates(const ShadeParams& sp) {
+    std::vector<DrawStateK> v;
+    for (FragMode mode : {FragMode::Color, FragMode::Phong})
+        for (bool depth : {false, true})
+            for (bool persp : {false, true}) v.push_back(DrawStateK{sp, mode, depth, persp});
+    return v;
+}
+
+TEST(RasterKernel, WideEqualsScalarOnRandomTriangles) {
+    LightK lights[2] = {{0, 1, 0, 0.3f, 0.03f, 0.03f, 0.6f, 0.06f, 0.06f},
+                        {0.6f, 0, 0.8f, 0.03f, 0.3f, 0.03f, 0.06f, 0.6f, 0.06f}};
+    const ShadeParams sp{lights, 2, 0.1f, 12.f};
+    // A 61x58 frame inside one tile: stamps straddle its right and bottom borders.
+    const int W = 61, H = 58;
+    const std::vector<TriSetup> tris = randomTriangles(4, 300, W, H);
+    ASSERT_GT(tris.size(), 200u);
+    std::vector<StampData> initial(limits::kStampsPerTile);
+    for (StampData& s : initial)
+        for (int k = 0; k < 8; ++k) s.d[k] = -1.f, s.r[k] = s.g[k] = s.b[k] = s.a[k] = 0.25f;
+    for (const IsaKernels& isa : isaLevels())
+        for (const DrawStateK& ds : drawStates(sp)) {
+            TileRun wide = runTile(*isa.wide, tris, ds, initial, W, H);
+            TileRun scalar = runTile(*isa.scalar, tris, ds, initial, W, H);
+            EXPECT_GT(wide.written, 1000u);
+            EXPECT_EQ(wide.written, scalar.written) << isa.name;
+            EXPECT_TRUE(sameStamps(wide.stamps, scalar.stamps))
+                << isa.name << " mode=" << int(ds.mode) << " depth=" << ds.depthTest
+                << " persp=" << ds.perspective;
+        }
+}
+
+// Every one of the 256 lane masks of a stamp, made by the depth test: a triangle covering the
+// whole 4x2 frame at depth 0, over a depth buffer that is nearer (+1) on the lanes to keep.
+TEST(RasterKernel, EveryStampMaskWritesExactlyItsLanes) {
+    const float clip[3][4] = {{-1, -1, 0, 1}, {3, -1, 0, 1}, {-1, 3, 0, 1}}; // covers NDC square
+    std::vector<std::vector<float>> planes(kVertexOut, std::vector<float>(3));
+    for (int v = 0; v < 3; ++v) {
+        for (int c = 0; c < 4; ++c) planes[kOutCx + c][v] = clip[v][c];
+        for (int k = 0; k < kVaryings; ++k) planes[kOutVaryings + k][v] = 0.1f * float(k + v);
+    }
+    const float* ptrs[kVertexOut];
+    for (int p = 0; p < kVertexOut; ++p) ptrs[p] = planes[p].data();
+    std::vector<TriSetup> tris;
+    setupTriangles(ptrs, nullptr, 0, 1, {4, 2, 0}, tris);
+    ASSERT_EQ(tris.size(), 1u);
+    LightK light{0, 0, 1, 0.5f, 0.5f, 0.5f, 0.5f, 0.5f, 0.5f};
+    const ShadeParams sp{&light, 1, 0.1f, 5.f};
+    for (const IsaKernels& isa : isaLevels())
+        for (const DrawStateK& ds : drawStates(sp)) {
+            if (!ds.depthTest) continue;
+            for (unsigned mask = 0; mask < 256; ++mask) {
+                std::vector<StampData> initial(limits::kStampsPerTile);
+                for (int k = 0; k < 8; ++k) {
+                    initial[0].d[k] = (mask >> k) & 1 ? -1.f : 1.f; // -1: behind, the lane passes
+                    initial[0].r[k] = initial[0].g[k] = initial[0].b[k] = initial[0].a[k] = 7.f;
+                }
+                TileRun wide = runTile(*isa.wide, tris, ds, initial, 4, 2);
+                TileRun scalar = runTile(*isa.scalar, tris, ds, initial, 4, 2);
+                ASSERT_EQ(wide.written, unsigned(std::popcount(mask)))
+                    << isa.name << " mask " << mask;
+                ASSERT_TRUE(sameStamps(wide.stamps, scalar.stamps)) << isa.name << " mask " << mask;
+                for (int k = 0; k < 8; ++k) {
+                    const bool kept = (mask >> k) & 1;
+                    ASSERT_EQ(wide.stamps[0].r[k] == 7.f, !kept)
+                        << "mask " << mask << " lane " << k;
+                    ASSERT_EQ(wide.stamps[0].d[k] == 0.f, kept) << "mask " << mask << " lane " << k;
+                }
+            }
+        }
+}
+
+} // namespace
+} // namespace gz
