@@ -57,11 +57,17 @@ struct Gz::Snapshot {
 struct Gz::Impl {
     explicit Impl(const Options& o)
         : options(o), isa(resolveIsa(o.isa)), kernels(&kernelsFor(isa, o.backend)),
-          arena(o.threads > 0 ? o.threads : tbb::task_arena::automatic) {}
+          threads(threadCount(o.threads)), arena(threads) {}
+
+    static int threadCount(int requested) {
+        const int hardware = std::max(1, int(std::thread::hardware_concurrency()));
+        return requested > 0 ? std::min(requested, hardware) : hardware;
+    }
 
     Options options;
     Isa isa;
     const Kernels* kernels;
+    int threads;
     tbb::task_arena arena;
     State st;
     Frame frame;

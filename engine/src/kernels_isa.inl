@@ -5,9 +5,12 @@
 
 namespace gz::GZ_ISA {
 
-#include "raster.inl"
+// In dependency order (each block apart so that include sorting keeps it).
 #include "shade.inl"
+
 #include "vertex.inl"
+
+#include "raster.inl"
 
 template <class L> const Kernels& kernelTable() {
     static const Kernels table{&vertexKernel<L>, &renderTileKernel<L>, &shadeKernel<L>};

@@ -50,7 +50,7 @@ enum GzPrimitive : unsigned { GZ_TRIANGLES = 0u };
 struct Options {
     Backend backend = Backend::Simd;
     Isa isa = Isa::Auto;
-    int threads = 0; // 0 = all hardware threads
+    int threads = 0; // 0 = all hardware threads; more than the hardware has are not started
 };
 
 struct FrameStats {
@@ -67,6 +67,7 @@ class Gz {
 
     Isa isa() const; // the resolved ISA level
     Backend backend() const;
+    int threads() const; // the rendering threads in use
 
     // Frame: 1 <= width, height <= 8192. Resets the buffers to the clear values.
     void initFrameSize(int width, int height);

@@ -1,0 +1,184 @@
+// Whole images: both backends bit for bit, both against the textbook reference, thread counts,
+// and the seed's four teapot images.
+#include "scenes.h"
+#include "tris.h"
+
+#include <gtest/gtest.h>
+
+#include <cstdio>
+
+namespace {
+
+using namespace gztest;
+
+// The agreement both backends must reach with the reference. The kernels compute in float (with
+// a polynomial pow, good to ~1e-7 relative), the reference in double: saved 8-bit values differ
+// by one step where a value lies near a rounding boundary, so a difference of 1/255 is allowed
+// everywhere. Larger differences are allowed on at most 0.1% of the pixels: where a pixel center
+// lies within float rounding of an edge or two surfaces lie within float rounding in depth,
+// the two renderers may pick different triangles.
+constexpr double kMaxFractionOffByMoreThanOne = 0.001;
+
+void expectAgreesWithReference(const gz::Image& img, const gzref::Image& ref,
+                               const std::string& what) {
+    const Agreement a = compare(img, ref);
+    EXPECT_LE(double(a.offByMoreThanOne), kMaxFractionOffByMoreThanOne * double(a.pixels))
+        << what << ": " << a.offByMoreThanOne << " of " << a.pixels
+        << " pixels differ by more than 1/255 (max " << a.maxDifference << ", PSNR " << a.psnr
+        << ")";
+    ::testing::Test::RecordProperty(what + "_psnr", std::to_string(a.psnr));
+    std::printf("%-28s PSNR %6.2f dB, %zu px off by >1\/255, max %d\n", what.c_str(), a.psnr,
+                a.offByMoreThanOne, a.maxDifference);
+}
+
+// Every ISA level's simd and scalar images are bit-identical; each agrees with the reference.
+void checkScene(const SceneSpec& scene, const std::string& what, size_t minCovered) {
+    const gzref::Image ref = renderReference(scene);
+    size_t covered = 0;
+    const glm::vec4& clear = scene.clearColor;
+    for (size_t p = 0; p < ref.depth.size(); ++p)
+        covered += ref.rgba[4 * p] != clear.r || ref.rgba[4 * p + 1] != clear.g ||
+                   ref.rgba[4 * p + 2] != clear.b || ref.rgba[4 * p + 3] != clear.a;
+    EXPECT_GE(covered, minCovered) << what << ": the scene should cover the frame";
+    const std::vector<gz::Options> backends = allBackends();
+    std::vector<gz::Image> images;
+    for (const gz::Options& o : backends) {
+        images.push_back(renderGz(scene, o));
+        expectAgreesWithReference(images.back(), ref, what + " " + describe(o));
+    }
+    for (size_t i = 0; i + 1 < backends.size(); i += 2) // pairs: simd, scalar of one ISA
+        EXPECT_TRUE(sameBits(images[i], images[i + 1]))
+            << what << ": " << describe(backends[i]) << " and " << describe(backends[i + 1])
+            << " differ";
+}
+
+const gz::Mesh& teapot() {
+    static const gz::Mesh mesh = gz::loadTris(GZ_DATA_DIR "/teapot.tris");
+    return mesh;
+}
+
+TEST(SeedScene, FourTeapotsMatchAcrossBackendsAndReference) {
+    for (bool phong : {false, true})
+        for (int image : {1, 2})
+            checkScene(seedScene(teapot(), phong, image),
+                       std::string(phong ? "Phong" : "Gouraud") + std::to_string(image), 10000);
+}
+
+TEST(SeedScene, PhongAndGouraudCoverTheSamePixelsButShadeThemDifferently) {
+    for (int image : {1, 2}) {
+        std::vector<float> depthG, depthP;
+        const gz::Image g = renderGz(seedScene(teapot(), false, image), {}, &depthG);
+        const gz::Image p = renderGz(seedScene(teapot(), true, image), {}, &depthP);
+        EXPECT_EQ(depthG, depthP) << "image " << image << ": same geometry, same depth";
+        size_t differ = 0;
+        for (size_t i = 0; i < g.data().size(); ++i)
+            differ += std::abs(gz::toUnorm8(g.data()[i]) - gz::toUnorm8(p.data()[i])) > 2;
+        EXPECT_GT(differ, 1000u) << "image " << image;
+    }
+}
+
+SceneSpec randomScene(uint32_t seed, bool perspective, bool lighting, bool phong, bool depth) {
+    SceneSpec s;
+    s.width = 157; // neither a multiple of the tile nor of the stamp
+    s.height = 83;
+    s.clearColor = {0.2f, 0.1f, 0.3f, 0.5f};
+    DrawSpec d;
+    d.mesh = randomMesh(seed, 400, 2.5f);
+    d.perspective = perspective;
+    d.lighting = lighting;
+    d.phong = phong;
+    d.depthTest = depth;
+    d.lights = {{{0.3f, -1, 0.2f}, {1, 0.9f, 0.8f}}, {{-1, 0.5f, -0.5f}, {0.2f, 0.4f, 1}}};
+    d.kA = 0.2f, d.kD = 0.5f, d.kS = 0.7f, d.s = 20;
+    // The eye sits inside the cloud of triangles under perspective: many cross the near plane.
+    if (perspective)
+        d.transforms = [](gz::Gz& gz) {
+            gz.lookAt({0.5f, 0.3f, 2.f}, {0, 0, 0}, {0, 1, 0});
+            gz.perspective(70, 157.f / 83.f, 0.5f, 6);
+            gz.rotate(20, {0, 1, 1});
+        };
+    else
+        d.transforms = [](gz::Gz& gz) {
+            gz.lookAt({1, 2, 5}, {0, 0, 0}, {0, 1, 0});
+            gz.orthographic(-3.5f, 3.5f, -2, 2, 1, 9);
+            gz.scale({1, 0.7f, 1.3f});
+        };
+    s.draws.push_back(std::move(d));
+    return s;
+}
+
+TEST(RandomScenes, MatchAcrossBackendsAndReference) {
+    uint32_t seed = 10;
+    for (bool perspective : {false, true})
+        for (int mode = 0; mode < 3; ++mode) // colors only, Gouraud, Phong
+            for (bool depth : {true, false}) {
+                const std::string what = std::string(perspective ? "persp" : "ortho") + " mode" +
+                                         std::to_string(mode) + (depth ? " depth" : "");
+                checkScene(randomScene(seed++, perspective, mode > 0, mode == 2, depth), what,
+                           3000);
+            }
+}
+
+TEST(Threads, ImageDoesNotDependOnThreadCount) {
+    const SceneSpec scene = randomScene(99, true, true, true, true);
+    gz::Options one;
+    one.threads = 1;
+    const gz::Image base = renderGz(scene, one);
+    for (int threads : {2, 3, 8}) {
+        gz::Options o;
+        o.threads = threads;
+        EXPECT_TRUE(sameBits(base, renderGz(scene, o))) << threads << " threads";
+    }
+}
+
+TEST(Draws, IndexedMeshRendersLikeItsExpansion) {
+    SceneSpec a = randomScene(5, true, true, false, true);
+    gz::Mesh& m = a.draws[0].mesh;
+    // Index the triangles in reverse order of their vertices' storage.
+    gz::Mesh indexed;
+    const size_t n = m.vertexCount();
+    for (size_t i = n; i-- > 0;)
+        indexed.addVertex(m.x[i], m.y[i], m.z[i], m.nx[i], m.ny[i], m.nz[i], m.r[i], m.g[i], m.b[i],
+                          m.a[i]);
+    for (size_t i = 0; i < n; ++i) indexed.indices.push_back(uint32_t(n - 1 - i));
+    SceneSpec b = a;
+    b.draws[0].mesh = indexed;
+    EXPECT_TRUE(sameBits(renderGz(a, {}), renderGz(b, {})));
+}
+
+TEST(Draws, ImmediateModeEqualsDrawMesh) {
+    const SceneSpec scene = randomScene(6, false, true, true, true);
+    const gz::Mesh& m = scene.draws[0].mesh;
+    const gz::Image expected = renderGz(scene, {});
+    SceneSpec empty = scene;
+    empty.draws[0].mesh = gz::Mesh{};
+    gz::Gz gz;
+    gz.initFrameSize(scene.width, scene.height);
+    gz.clearColor(scene.clearColor);
+    gz.clear();
+    const DrawSpec& d = scene.draws[0];
+    d.transforms(gz);
+    for (const LightSpec& l : d.lights) gz.addLight(l.direction, l.color);
+    gz.material(d.kA, d.kD, d.kS, d.s);
+    gz.shadeModel(gz::GZ_PHONG);
+    gz.enable(gz::GZ_LIGHTING | gz::GZ_DEPTH_TEST);
+    gz.begin(gz::GZ_TRIANGLES);
+    for (size_t i = 0; i < m.vertexCount(); ++i) {
+        gz.addNormal({m.nx[i], m.ny[i], m.nz[i]});
+        gz.addColor({m.r[i], m.g[i], m.b[i], m.a[i]});
+        gz.addVertex({m.x[i], m.y[i], m.z[i]});
+    }
+    gz.end();
+    EXPECT_TRUE(sameBits(expected, gz.toImage()));
+}
+
+TEST(Draws, ManyDrawsPastThePendingLimitKeepSubmissionOrder) {
+    // More triangles than the engine keeps pending, without depth test: the last one drawn over
+    // a pixel must win, as in the reference.
+    SceneSpec s = randomScene(7, false, false, false, false);
+    s.draws[0].mesh = randomMesh(8, 70000, 2.5f);
+    const gz::Image img = renderGz(s, {});
+    expectAgreesWithReference(img, renderReference(s), "70k triangles");
+}
+
+} // namespace

@@ -1,0 +1,202 @@
+// scenes.h — test scenes described once and rendered by both the engine and the reference.
+#pragma once
+
+#include "reference/reference.h"
+
+#include <gz/gz.h>
+
+#include <glm/gtc/type_ptr.hpp>
+
+#include <cmath>
+#include <cstring>
+#include <functional>
+#include <random>
+#include <string>
+#include <vector>
+
+namespace gztest {
+
+struct LightSpec {
+    glm::vec3 direction, color;
+};
+
+// One draw: the mesh, the transform calls (applied to a Gz after the projection), and state.
+struct DrawSpec {
+    gz::Mesh mesh;
+    std::function<void(gz::Gz&)> transforms; // lookAt, projection, model calls
+    bool perspective = false;                // must match the projection the calls set
+    bool lighting = true, phong = false, depthTest = true;
+    std::vector<LightSpec> lights;
+    float kA = 0.1f, kD = 0.3f, kS = 0.6f, s = 3.f;
+};
+
+struct SceneSpec {
+    int width = 0, height = 0;
+    glm::vec4 clearColor{0, 0, 0, 1};
+    float clearDepth = -1;
+    std::vector<DrawSpec> draws;
+};
+
+inline gzref::Mat4 toRef(const glm::dmat4& m) {
+    gzref::Mat4 r;
+    std::memcpy(r.data(), glm::value_ptr(m), sizeof(r));
+    return r;
+}
+
+// Renders with the engine through the facade.
+inline gz::Image renderGz(const SceneSpec& s, const gz::Options& o,
+                          std::vector<float>* depth = nullptr) {
+    gz::Gz gz(o);
+    gz.initFrameSize(s.width, s.height);
+    gz.clearColor(s.clearColor);
+    gz.clearDepth(s.clearDepth);
+    gz.clear();
+    for (const DrawSpec& d : s.draws) {
+        d.transforms(gz);
+        gz.clearLights();
+        for (const LightSpec& l : d.lights) gz.addLight(l.direction, l.color);
+        gz.material(d.kA, d.kD, d.kS, d.s);
+        gz.shadeModel(d.phong ? gz::GZ_PHONG : gz::GZ_GOURAUD);
+        d.lighting ? gz.enable(gz::GZ_LIGHTING) : gz.disable(gz::GZ_LIGHTING);
+        d.depthTest ? gz.enable(gz::GZ_DEPTH_TEST) : gz.disable(gz::GZ_DEPTH_TEST);
+        gz.drawMesh(d.mesh);
+    }
+    if (depth) *depth = gz.depthImage();
+    return gz.toImage();
+}
+
+// Renders with the reference; matrices come from the same facade calls.
+inline gzref::Image renderReference(const SceneSpec& s) {
+    gzref::Frame f;
+    f.width = s.width;
+    f.height = s.height;
+    f.clearColor = {s.clearColor.r, s.clearColor.g, s.clearColor.b, s.clearColor.a};
+    f.clearDepth = s.clearDepth;
+    for (const DrawSpec& d : s.draws) {
+        gz::Gz matrices;
+        d.transforms(matrices);
+        gzref::Draw r;
+        r.model = toRef(matrices.modelMatrix());
+        r.view = toRef(matrices.viewMatrix());
+        r.proj = toRef(matrices.projectionMatrix());
+        r.perspective = d.perspective;
+        r.lighting = d.lighting;
+        r.phong = d.phong;
+        r.depthTest = d.depthTest;
+        for (const LightSpec& l : d.lights)
+            r.lights.push_back(
+                {{l.direction.x, l.direction.y, l.direction.z}, {l.color.r, l.color.g, l.color.b}});
+        r.material = {d.kA, d.kD, d.kS, d.s};
+        const gz::Mesh& m = d.mesh;
+        const size_t n = m.indices.empty() ? m.vertexCount() : m.indices.size();
+        for (size_t i = 0; i < n; ++i) {
+            const size_t v = m.indices.empty() ? i : m.indices[i];
+            r.vertices.push_back({{m.x[v], m.y[v], m.z[v]},
+                                  {m.nx[v], m.ny[v], m.nz[v]},
+                                  {m.r[v], m.g[v], m.b[v], m.a[v]}});
+        }
+        f.draws.push_back(std::move(r));
+    }
+    return gzref::render(f);
+}
+
+inline bool sameBits(const gz::Image& a, const gz::Image& b) {
+    return a.width() == b.width() && a.height() == b.height() &&
+           std::memcmp(a.data().data(), b.data().data(), a.data().size() * sizeof(float)) == 0;
+}
+
+// How an engine image differs from the reference, both quantized to 8 bits as saved.
+struct Agreement {
+    size_t pixels = 0;
+    size_t offByMoreThanOne = 0; // pixels with some channel more than 1/255 away
+    int maxDifference = 0;       // in 1/255 steps, over all pixels
+    double psnr = 0;
+};
+
+inline Agreement compare(const gz::Image& img, const gzref::Image& ref) {
+    Agreement a;
+    a.pixels = size_t(img.width()) * img.height();
+    double sq = 0;
+    for (size_t p = 0; p < a.pixels; ++p) {
+        int worst = 0;
+        for (int c = 0; c < 4; ++c) {
+            const int x = gz::toUnorm8(img.data()[p * 4 + c]);
+            const int y = gz::toUnorm8(float(ref.rgba[p * 4 + c]));
+            worst = std::max(worst, std::abs(x - y));
+            if (c < 3) sq += double(x - y) * (x - y);
+        }
+        a.maxDifference = std::max(a.maxDifference, worst);
+        if (worst > 1) ++a.offByMoreThanOne;
+    }
+    const double mse = sq / (3.0 * a.pixels);
+    a.psnr = mse == 0 ? 99.0 : 10 * std::log10(255.0 * 255.0 / mse);
+    return a;
+}
+
+// The seed's application (data/seed.scene): image 1 orthographic, image 2 perspective.
+inline SceneSpec seedScene(const gz::Mesh& teapot, bool phong, int image) {
+    SceneSpec s;
+    s.width = 320;
+    s.height = 240;
+    s.clearDepth = -100;
+    DrawSpec d;
+    d.mesh = teapot;
+    d.phong = phong;
+    d.lights = {{{0, -1, 0}, {1, 0.1f, 0.1f}},
+                {{-1, 0, 0}, {0.1f, 1, 0.1f}},
+                {{0, 0, -1}, {0.1f, 0.1f, 1}}};
+    d.kA = 0.1f, d.kD = 0.3f, d.kS = 0.6f, d.s = 3;
+    d.perspective = image == 2;
+    if (image == 1)
+        d.transforms = [](gz::Gz& gz) {
+            gz.lookAt({10, 10, 10}, {0, 0, 0}, {0, 1, 0});
+            gz.orthographic(-2.4f, 2.4f, -1.8f, 1.8f, 1, 30);
+            gz.translate({0, -1, 0});
+        };
+    else
+        d.transforms = [](gz::Gz& gz) {
+            gz.lookAt({3, 3, 3}, {0, 0, 0}, {0, 1, 0});
+            gz.perspective(50, 1.3333f, 1, 10);
+            gz.rotate(45, {1, 0, 0});
+            gz.translate({0, -1, 0});
+        };
+    s.draws.push_back(std::move(d));
+    return s;
+}
+
+// Random triangles around the origin with random normals (some zero) and colors.
+inline gz::Mesh randomMesh(uint32_t seed, int triangles, float spread) {
+    std::mt19937 rng(seed);
+    std::uniform_real_distribution<float> u(-1.f, 1.f), c(0.f, 1.f);
+    gz::Mesh m;
+    for (int t = 0; t < triangles; ++t) {
+        const float cx = spread * u(rng), cy = spread * u(rng), cz = spread * u(rng);
+        for (int k = 0; k < 3; ++k) {
+            float nx = u(rng), ny = u(rng), nz = u(rng);
+            if (t % 37 == 0) nx = ny = nz = 0; // zero normal: ambient only
+            m.addVertex(cx + u(rng), cy + u(rng), cz + u(rng), nx, ny, nz, c(rng), c(rng), c(rng),
+                        c(rng));
+        }
+    }
+    return m;
+}
+
+inline std::vector<gz::Options> allBackends() {
+    std::vector<gz::Options> v;
+    for (gz::Isa isa : {gz::Isa::Baseline, gz::Isa::Avx2}) {
+        if (isa == gz::Isa::Avx2 && gz::Gz().isa() != gz::Isa::Avx2) continue;
+        for (gz::Backend b : {gz::Backend::Simd, gz::Backend::Scalar}) {
+            gz::Options o;
+            o.isa = isa;
+            o.backend = b;
+            v.push_back(o);
+        }
+    }
+    return v;
+}
+
+inline std::string describe(const gz::Options& o) {
+    return std::string(gz::isaName(o.isa)) + "/" + gz::backendName(o.backend);
+}
+
+} // namespace gztest
