@@ -12,7 +12,8 @@
 // gets ambient only), L = -normalize(light direction), R = 2(N.L)N - L, and V = (0,0,1) under
 // Projection::Orthographic or -normalize(position) under Projection::Perspective. Colors are
 // linear and not clamped. The result is bit-identical between Backend::Simd and
-// Backend::Scalar, and to what the Gz renderer computes for the same inputs.
+// Backend::Scalar (for one Isa), whatever the count and alignment: it is the kernel the renderer
+// lights its fragments with.
 #pragma once
 
 #include <gz/backend.h>
