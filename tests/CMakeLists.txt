@@ -23,6 +23,14 @@ target_compile_definitions(gz_test PRIVATE GZ_DATA_DIR="${PROJECT_SOURCE_DIR}/da
     GZ_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
 gtest_discover_tests(gz_test DISCOVERY_TIMEOUT 60)
 
+# The CLI as a user runs it (exit codes, stderr, files): its own binary, driving gzrender.
+add_executable(gz_cli_test cli_test.cpp)
+target_link_libraries(gz_cli_test PRIVATE gz_options GTest::gtest GTest::gtest_main)
+target_compile_definitions(gz_cli_test PRIVATE GZ_DATA_DIR="${PROJECT_SOURCE_DIR}/data"
+    GZ_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data" GZRENDER_PATH="$<TARGET_FILE:gzrender>")
+add_dependencies(gz_cli_test gzrender)
+gtest_discover_tests(gz_cli_test DISCOVERY_TIMEOUT 60)
+
 # Kernels that the scalar twin and the wide kernels must compute bit for bit live in the
 # kernel objects; this test keeps inline code of the AVX2 build from leaking out of gz::avx2.
 add_test(NAME odr_isolation

@@ -27,7 +27,7 @@ void expectAgreesWithReference(const gz::Image& img, const gzref::Image& ref,
         << " pixels differ by more than 1/255 (max " << a.maxDifference << ", PSNR " << a.psnr
         << ")";
     ::testing::Test::RecordProperty(what + "_psnr", std::to_string(a.psnr));
-    std::printf("%-28s PSNR %6.2f dB, %zu px off by >1\/255, max %d\n", what.c_str(), a.psnr,
+    std::printf("%-28s PSNR %6.2f dB, %zu px off by >1/255, max %d\n", what.c_str(), a.psnr,
                 a.offByMoreThanOne, a.maxDifference);
 }
 

@@ -169,6 +169,9 @@ Isa Gz::isa() const {
 Backend Gz::backend() const {
     return impl_->options.backend;
 }
+int Gz::threads() const {
+    return impl_->threads;
+}
 
 void Gz::initFrameSize(int width, int height) {
     if (width < 1 || height < 1 || width > limits::kMaxFrameSize || height > limits::kMaxFrameSize)

@@ -42,8 +42,8 @@ enum class Op {
 struct Command {
     Op op;
     int line = 0;        // 1-based line in the script
-    float args[10] = {}; // numeric arguments, in order; clearColor and color always get
-    int argCount = 0;    // 4 (alpha defaults to 1)
+    float args[10] = {}; // numeric arguments, in order; clearColor and color always have 4
+    int argCount = 0;    // (a missing alpha is 1)
     unsigned flags = 0;  // Enable/Disable: GzCapability bits; Clear: GzBuffer bits;
                          // ShadeModel: GzShadeModel
     std::string path;    // Draw: resolved against the script's folder; Save: as written
