@@ -19,15 +19,17 @@ using limits::kTileOrder;
 using limits::kTileSize;
 
 void Frame::resize(int width, int height) {
+    tris_.clear();
+    states_.clear();
+    lights_.clear();
+    for (auto& b : bins_) b.clear();
+    if (width == width_ && height == height_) return; // keep the buffers (the caller clears)
     width_ = width;
     height_ = height;
     tilesX_ = (width + kTileSize - 1) / kTileSize;
     tilesY_ = (height + kTileSize - 1) / kTileSize;
     stamps_.assign(size_t(tilesX_) * tilesY_ * kStampsPerTile, StampData{});
     bins_.assign(size_t(tilesX_) * tilesY_, {});
-    tris_.clear();
-    states_.clear();
-    lights_.clear();
 }
 
 uint32_t Frame::addState(const DrawStateK& state, const std::vector<LightK>& lights) {
