@@ -23,6 +23,7 @@ void Frame::resize(int width, int height) {
     states_.clear();
     lights_.clear();
     for (auto& b : bins_) b.clear();
+    pendingClear_ = {};
     if (width == width_ && height == height_) return; // keep the buffers (the caller clears)
     width_ = width;
     height_ = height;
@@ -51,14 +52,16 @@ void Frame::bin(size_t first) {
 }
 
 uint64_t Frame::render(const Kernels& kernels, tbb::task_arena& arena) {
+    const bool clearing = pendingClear_.color || pendingClear_.depth;
     std::atomic<uint64_t> written{0};
-    if (!tris_.empty()) {
+    if (!tris_.empty() || clearing) {
         arena.execute([&] {
             tbb::parallel_for(tbb::blocked_range<size_t>(0, bins_.size(), 1),
                               [&](const tbb::blocked_range<size_t>& range) {
                                   simd::FlushDenormals ftz;
                                   uint64_t local = 0;
                                   for (size_t tile = range.begin(); tile != range.end(); ++tile) {
+                                      if (clearing) clearTile(tile);
                                       const auto& ids = bins_[tile];
                                       if (ids.empty()) continue;
                                       TileJob job{stamps_.data() + tile * kStampsPerTile,
@@ -80,19 +83,40 @@ uint64_t Frame::render(const Kernels& kernels, tbb::task_arena& arena) {
     tris_.clear();
     states_.clear();
     lights_.clear();
+    pendingClear_ = {};
     return written;
 }
 
 void Frame::clear(bool color, bool depth, const float rgba[4], float depthValue) {
-    for (StampData& s : stamps_) {
-        if (depth) std::fill(std::begin(s.d), std::end(s.d), depthValue);
-        if (color) {
-            std::fill(std::begin(s.r), std::end(s.r), rgba[0]);
-            std::fill(std::begin(s.g), std::end(s.g), rgba[1]);
-            std::fill(std::begin(s.b), std::end(s.b), rgba[2]);
-            std::fill(std::begin(s.a), std::end(s.a), rgba[3]);
+    // render() has run, so a clear still pending has no triangles after it: merge the two.
+    if (color) {
+        pendingClear_.color = true;
+        std::copy(rgba, rgba + 4, pendingClear_.rgba);
+    }
+    if (depth) {
+        pendingClear_.depth = true;
+        pendingClear_.depth_ = depthValue;
+    }
+}
+
+void Frame::clearTile(size_t tile) {
+    const PendingClear& c = pendingClear_;
+    StampData* first = stamps_.data() + tile * kStampsPerTile;
+    for (StampData* s = first; s != first + kStampsPerTile; ++s) {
+        if (c.depth) std::fill(std::begin(s->d), std::end(s->d), c.depth_);
+        if (c.color) {
+            std::fill(std::begin(s->r), std::end(s->r), c.rgba[0]);
+            std::fill(std::begin(s->g), std::end(s->g), c.rgba[1]);
+            std::fill(std::begin(s->b), std::end(s->b), c.rgba[2]);
+            std::fill(std::begin(s->a), std::end(s->a), c.rgba[3]);
         }
     }
+}
+
+void Frame::applyPendingClear() {
+    if (!pendingClear_.color && !pendingClear_.depth) return;
+    for (size_t tile = 0; tile < bins_.size(); ++tile) clearTile(tile);
+    pendingClear_ = {};
 }
 
 // The stamp holding pixel (x, y) and the pixel's lane in it (simd/lanes.h kStampLaneX/Y).
@@ -108,7 +132,8 @@ StampData& Frame::stampAt(int x, int y, int& lane) {
     return const_cast<StampData&>(std::as_const(*this).stampAt(x, y, lane));
 }
 
-Image Frame::resolve() const {
+Image Frame::resolve() {
+    applyPendingClear();
     Image img(width_, height_);
     for (int y = 0; y < height_; ++y)
         for (int x = 0; x < width_; ++x) {
@@ -123,7 +148,8 @@ Image Frame::resolve() const {
     return img;
 }
 
-std::vector<float> Frame::resolveDepth() const {
+std::vector<float> Frame::resolveDepth() {
+    applyPendingClear();
     std::vector<float> d(size_t(width_) * height_);
     for (int y = 0; y < height_; ++y)
         for (int x = 0; x < width_; ++x) {

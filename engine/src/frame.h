@@ -34,12 +34,21 @@ class Frame {
     // Renders every pending triangle; returns the fragments written.
     uint64_t render(const Kernels& kernels, tbb::task_arena& arena);
 
-    // Fills the chosen planes (call after render()).
+    // Fills the chosen planes (call after render()). The fill is deferred to the next render,
+    // which does it tile by tile in parallel, right before the tile's triangles.
     void clear(bool color, bool depth, const float rgba[4], float depthValue);
-    Image resolve() const;
-    std::vector<float> resolveDepth() const;
+    Image resolve();
+    std::vector<float> resolveDepth();
 
   private:
+    struct PendingClear {
+        bool color = false, depth = false;
+        float rgba[4] = {0, 0, 0, 0};
+        float depth_ = 0;
+    };
+    void clearTile(size_t tile);
+    void applyPendingClear(); // at once, on this thread (for resolving without a render)
+
     StampData& stampAt(int x, int y, int& lane);
     const StampData& stampAt(int x, int y, int& lane) const;
 
@@ -49,6 +58,7 @@ class Frame {
     std::vector<TriSetup> tris_;
     std::vector<DrawStateK> states_;
     std::deque<std::vector<LightK>> lights_; // stable storage behind states_[i].shade.lights
+    PendingClear pendingClear_;
 };
 
 } // namespace gz
