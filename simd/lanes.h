@@ -47,22 +47,13 @@ struct Wide {
     using M = xsimd::batch_bool<float, Arch>;
     static constexpr int size = int(F::size);
 
-    static F load(const float* p) {
-        return F::load_aligned(p);
-    }
-    static F loadu(const float* p) {
-        return F::load_unaligned(p);
-    }
-    static I loadI(const int32_t* p) {
-        return I::load_aligned(p);
-    }
-    static void store(float* p, F v) {
-        v.store_aligned(p);
-    }
-    static void storeu(float* p, F v) {
-        v.store_unaligned(p);
-    }
+    static F load(const float* p) { return F::load_aligned(p); }
+    static F loadu(const float* p) { return F::load_unaligned(p); }
+    static I loadI(const int32_t* p) { return I::load_aligned(p); }
+    static void store(float* p, F v) { v.store_aligned(p); }
+    static void storeu(float* p, F v) { v.store_unaligned(p); }
 
+    // a*b + c and c - a*b: one rounding with FMA, two without.
     static F madd(F a, F b, F c) {
 #if GZ_ISA_FMA
         return xsimd::fma(a, b, c);
@@ -70,37 +61,40 @@ struct Wide {
         return a * b + c;
 #endif
     }
-    static F min(F a, F b) {
-        return xsimd::min(a, b);
+    static F nmadd(F a, F b, F c) {
+#if GZ_ISA_FMA
+        return xsimd::fnma(a, b, c);
+#else
+        return c - a * b;
+#endif
     }
-    static F max(F a, F b) {
-        return xsimd::max(a, b);
+    static F min(F a, F b) { return xsimd::min(a, b); }
+    static F max(F a, F b) { return xsimd::max(a, b); }
+    static F sqrt(F a) { return xsimd::sqrt(a); }
+    // The hardware's 12-bit estimates of 1/a and 1/sqrt(a). The scalar twin asks the same
+    // instruction family for one lane, so both widths see the same estimate.
+    static F rcpEstimate(F a) {
+#if GZ_ISA_FMA
+        return F(_mm256_rcp_ps(a));
+#else
+        return F(_mm_rcp_ps(a));
+#endif
     }
-    static F sqrt(F a) {
-        return xsimd::sqrt(a);
+    static F rsqrtEstimate(F a) {
+#if GZ_ISA_FMA
+        return F(_mm256_rsqrt_ps(a));
+#else
+        return F(_mm_rsqrt_ps(a));
+#endif
     }
-    static F select(M m, F a, F b) {
-        return xsimd::select(m, a, b);
-    }
-    static M mnot(M m) {
-        return ~m;
-    }
+    static F select(M m, F a, F b) { return xsimd::select(m, a, b); }
+    static M mnot(M m) { return ~m; }
 
-    static F toFloat(I i) {
-        return xsimd::to_float(i);
-    }
-    static I truncToInt(F f) {
-        return xsimd::to_int(f);
-    }
-    static F asFloat(I i) {
-        return xsimd::bitwise_cast<F>(i);
-    }
-    static I asInt(F f) {
-        return xsimd::bitwise_cast<I>(f);
-    }
-    static I shiftLeft(I i, int n) {
-        return i << n;
-    }
+    static F toFloat(I i) { return xsimd::to_float(i); }
+    static I truncToInt(F f) { return xsimd::to_int(f); }
+    static F asFloat(I i) { return xsimd::bitwise_cast<F>(i); }
+    static I asInt(F f) { return xsimd::bitwise_cast<I>(f); }
+    static I shiftLeft(I i, int n) { return i << n; }
 
     // Lanes whose int is >= 0, as a float mask.
     static M nonNegative(I i) {
@@ -118,12 +112,8 @@ struct Wide {
         return unsigned(_mm_movemask_ps(m));
 #endif
     }
-    static bool any(M m) {
-        return bits(m) != 0;
-    }
-    static int count(M m) {
-        return std::popcount(bits(m));
-    }
+    static bool any(M m) { return bits(m) != 0; }
+    static int count(M m) { return std::popcount(bits(m)); }
 };
 
 struct Scalar {
@@ -145,50 +135,31 @@ struct Scalar {
         return a * b + c;
 #endif
     }
-    static F min(F a, F b) {
-        return a < b ? a : b;
-    } // minss: b when unordered
-    static F max(F a, F b) {
-        return a > b ? a : b;
-    } // maxss: b when unordered
-    static F sqrt(F a) {
-        return std::sqrt(a);
+    static F nmadd(F a, F b, F c) {
+#if GZ_ISA_FMA
+        return std::fma(-a, b, c);
+#else
+        return c - a * b;
+#endif
     }
-    static F select(M m, F a, F b) {
-        return m ? a : b;
-    }
-    static M mnot(M m) {
-        return !m;
-    }
+    static F min(F a, F b) { return a < b ? a : b; } // minss: b when unordered
+    static F max(F a, F b) { return a > b ? a : b; } // maxss: b when unordered
+    static F sqrt(F a) { return std::sqrt(a); }
+    static F rcpEstimate(F a) { return _mm_cvtss_f32(_mm_rcp_ss(_mm_set_ss(a))); }
+    static F rsqrtEstimate(F a) { return _mm_cvtss_f32(_mm_rsqrt_ss(_mm_set_ss(a))); }
+    static F select(M m, F a, F b) { return m ? a : b; }
+    static M mnot(M m) { return !m; }
 
-    static F toFloat(I i) {
-        return F(i);
-    }
-    static I truncToInt(F f) {
-        return I(f);
-    }
-    static F asFloat(I i) {
-        return std::bit_cast<F>(i);
-    }
-    static I asInt(F f) {
-        return std::bit_cast<I>(f);
-    }
-    static I shiftLeft(I i, int n) {
-        return I(uint32_t(i) << n);
-    }
+    static F toFloat(I i) { return F(i); }
+    static I truncToInt(F f) { return I(f); }
+    static F asFloat(I i) { return std::bit_cast<F>(i); }
+    static I asInt(F f) { return std::bit_cast<I>(f); }
+    static I shiftLeft(I i, int n) { return I(uint32_t(i) << n); }
 
-    static M nonNegative(I i) {
-        return i >= 0;
-    }
-    static unsigned bits(M m) {
-        return m ? 1u : 0u;
-    }
-    static bool any(M m) {
-        return m;
-    }
-    static int count(M m) {
-        return m ? 1 : 0;
-    }
+    static M nonNegative(I i) { return i >= 0; }
+    static unsigned bits(M m) { return m ? 1u : 0u; }
+    static bool any(M m) { return m; }
+    static int count(M m) { return m ? 1 : 0; }
 };
 
 } // namespace gz::GZ_ISA

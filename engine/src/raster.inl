@@ -94,7 +94,7 @@ uint64_t drawTriangle(const TriSetup& t, const DrawStateK& ds, const TileJob& ti
                 }
 
                 // Perspective-correct barycentrics: lambda_i/w_i and 1/w are affine on screen.
-                F invW = F(1.f) / evalPlane<L>(t.rw, fx, fy);
+                F invW = reciprocal<L>(evalPlane<L>(t.rw, fx, fy));
                 F b1 = evalPlane<L>(t.q1, fx, fy) * invW;
                 F b2 = evalPlane<L>(t.q2, fx, fy) * invW;
                 auto varying = [&](int k) {

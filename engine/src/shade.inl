@@ -11,15 +11,31 @@ inline typename L::F dot3(typename L::F ax, typename L::F ay, typename L::F az, 
     return L::madd(az, bz, L::madd(ay, by, ax * bx));
 }
 
-// Scales (x, y, z) to unit length; a zero vector stays zero (its 1/0 lanes are masked away).
+// 1/a: the hardware estimate and one Newton step, x (2 - a x): relative error below 2^-22.
+template <class L> inline typename L::F reciprocal(typename L::F a) {
+    using F = typename L::F;
+    F x = L::rcpEstimate(a);
+    return L::madd(x, L::nmadd(a, x, F(1.f)), x);
+}
+
+// 1/sqrt(a): the estimate and one Newton step, y (3/2 - a/2 y^2): relative error below 2^-22.
+template <class L> inline typename L::F reciprocalSqrt(typename L::F a) {
+    using F = typename L::F;
+    F y = L::rsqrtEstimate(a);
+    F halfAy = F(0.5f) * a * y;
+    return y * L::nmadd(halfAy, y, F(1.5f));
+}
+
+// Scales (x, y, z) to unit length. A zero vector (or one whose squared length overflows) becomes
+// zero: the NaN lanes of its Newton step are masked away.
 template <class L> inline void normalize3(typename L::F& x, typename L::F& y, typename L::F& z) {
     using F = typename L::F;
     F len2 = dot3<L>(x, y, z, x, y, z);
-    auto nonZero = len2 > F(0.f);
-    F inv = F(1.f) / L::sqrt(len2);
-    x = L::select(nonZero, x * inv, F(0.f));
-    y = L::select(nonZero, y * inv, F(0.f));
-    z = L::select(nonZero, z * inv, F(0.f));
+    auto finite = (len2 > F(0.f)) & (len2 < F(3.40282347e38f));
+    F inv = reciprocalSqrt<L>(len2);
+    x = L::select(finite, x * inv, F(0.f));
+    y = L::select(finite, y * inv, F(0.f));
+    z = L::select(finite, z * inv, F(0.f));
 }
 
 template <class L> inline typename L::F clamp01(typename L::F v) {
@@ -39,7 +55,7 @@ template <class L> inline typename L::F log2Positive(typename L::F x) {
     auto high = m > F(1.41421356f);
     m = L::select(high, m * F(0.5f), m);
     F e = L::toFloat(exponent) + L::select(high, F(1.f), F(0.f));
-    F t = (m - F(1.f)) / (m + F(1.f));
+    F t = (m - F(1.f)) * reciprocal<L>(m + F(1.f));
     F t2 = t * t;
     F p = L::madd(t2, F(0.32059889f), F(0.41219858f)); // 2/(9 ln2), 2/(7 ln2)
     p = L::madd(t2, p, F(0.57707802f));                // 2/(5 ln2)
