@@ -12,11 +12,7 @@ bool cpuHasAvx2Fma() {
 // MXCSR bits: 15 = flush to zero, 6 = denormals are zero.
 constexpr unsigned kFtzDaz = (1u << 15) | (1u << 6);
 
-FlushDenormals::FlushDenormals() : saved_(_mm_getcsr()) {
-    _mm_setcsr(saved_ | kFtzDaz);
-}
-FlushDenormals::~FlushDenormals() {
-    _mm_setcsr(saved_);
-}
+FlushDenormals::FlushDenormals() : saved_(_mm_getcsr()) { _mm_setcsr(saved_ | kFtzDaz); }
+FlushDenormals::~FlushDenormals() { _mm_setcsr(saved_); }
 
 } // namespace gz::simd

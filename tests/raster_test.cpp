@@ -81,9 +81,7 @@ Mask rectMask(int W, int H, int x0, int x1, int y0, int y1) {
     return maskOf(W, H, [=](int x, int y) { return x >= x0 && x <= x1 && y >= y0 && y <= y1; });
 }
 
-size_t countOf(const Mask& m) {
-    return size_t(std::count(m.begin(), m.end(), uint8_t(1)));
-}
+size_t countOf(const Mask& m) { return size_t(std::count(m.begin(), m.end(), uint8_t(1))); }
 
 // "" when equal, else the first differing pixels.
 std::string maskDiff(const Mask& got, const Mask& want, int W) {
@@ -133,9 +131,7 @@ Mesh oneTriangle(const Tiling& t, size_t i) {
 }
 
 // Screen point (x right, y down from the top edge, in pixels) to pixelSpace() object coordinates.
-glm::dvec3 fromScreen(double x, double y, int H, double z = 0.0) {
-    return {x, H - y, z};
-}
+glm::dvec3 fromScreen(double x, double y, int H, double z = 0.0) { return {x, H - y, z}; }
 
 // Axis-aligned rectangle [x0, x1] x [y0, y1] on the screen as two triangles, at depth z.
 std::vector<std::array<glm::dvec3, 3>> screenRect(double x0, double x1, double y0, double y1, int H,

@@ -123,9 +123,7 @@ RGBA pixel(const Image& img, int px, int py) {
     return {img.rgba[i], img.rgba[i + 1], img.rgba[i + 2], img.rgba[i + 3]};
 }
 
-double depthAt(const Image& img, int px, int py) {
-    return img.depth[idx(img, px, py)];
-}
+double depthAt(const Image& img, int px, int py) { return img.depth[idx(img, px, py)]; }
 
 // Pixels whose alpha differs from the clear alpha 0 (the test triangles have alpha 1).
 std::set<Pixel> coverage(const Image& img) {

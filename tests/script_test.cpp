@@ -16,9 +16,7 @@ Command parseOne(const std::string& line) {
     return s.commands.empty() ? Command{} : s.commands[0];
 }
 
-std::vector<float> argsOf(const Command& c) {
-    return {c.args, c.args + c.argCount};
-}
+std::vector<float> argsOf(const Command& c) { return {c.args, c.args + c.argCount}; }
 
 // parse() must throw a gz::Error: one line, starting with `where`, containing `what`.
 void expectParseError(const std::string& text, const std::string& where, const std::string& what) {

@@ -23,9 +23,7 @@ const Kernels& kernelsFor(Isa isa, Backend backend) {
     }
 }
 
-const char* backendName(Backend b) {
-    return b == Backend::Simd ? "simd" : "scalar";
-}
+const char* backendName(Backend b) { return b == Backend::Simd ? "simd" : "scalar"; }
 
 const char* isaName(Isa isa) {
     switch (isa) {

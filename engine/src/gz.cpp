@@ -163,15 +163,9 @@ void Gz::Impl::draw(const Mesh& mesh) {
 Gz::Gz(const Options& options) : impl_(std::make_unique<Impl>(options)) {}
 Gz::~Gz() = default;
 
-Isa Gz::isa() const {
-    return impl_->isa;
-}
-Backend Gz::backend() const {
-    return impl_->options.backend;
-}
-int Gz::threads() const {
-    return impl_->threads;
-}
+Isa Gz::isa() const { return impl_->isa; }
+Backend Gz::backend() const { return impl_->options.backend; }
+int Gz::threads() const { return impl_->threads; }
 
 void Gz::initFrameSize(int width, int height) {
     if (width < 1 || height < 1 || width > limits::kMaxFrameSize || height > limits::kMaxFrameSize)
@@ -184,12 +178,8 @@ void Gz::initFrameSize(int width, int height) {
     impl_->frame.clear(true, true, rgba, impl_->st.clearDepth);
 }
 
-void Gz::clearColor(const glm::vec4& rgba) {
-    impl_->st.clearColor = rgba;
-}
-void Gz::clearDepth(float depth) {
-    impl_->st.clearDepth = depth;
-}
+void Gz::clearColor(const glm::vec4& rgba) { impl_->st.clearColor = rgba; }
+void Gz::clearDepth(float depth) { impl_->st.clearDepth = depth; }
 
 void Gz::clear(unsigned buffers) {
     if (!impl_->st.frameReady) throw Error("clear before initFrameSize");
@@ -200,24 +190,16 @@ void Gz::clear(unsigned buffers) {
                        impl_->st.clearDepth);
 }
 
-void Gz::enable(unsigned caps) {
-    impl_->st.caps |= caps;
-}
-void Gz::disable(unsigned caps) {
-    impl_->st.caps &= ~caps;
-}
-void Gz::shadeModel(GzShadeModel model) {
-    impl_->st.shadeModel = model;
-}
+void Gz::enable(unsigned caps) { impl_->st.caps |= caps; }
+void Gz::disable(unsigned caps) { impl_->st.caps &= ~caps; }
+void Gz::shadeModel(GzShadeModel model) { impl_->st.shadeModel = model; }
 
 void Gz::addLight(const glm::vec3& direction, const glm::vec3& color) {
     if (!finite(direction) || !finite(color))
         throw Error("light direction and color must be finite");
     impl_->st.lights.push_back({glm::dvec3(direction), glm::dvec3(color)});
 }
-void Gz::clearLights() {
-    impl_->st.lights.clear();
-}
+void Gz::clearLights() { impl_->st.lights.clear(); }
 
 void Gz::material(float kA, float kD, float kS, float s) {
     for (float v : {kA, kD, kS, s})
@@ -249,12 +231,8 @@ void Gz::perspective(float fovyDegrees, float aspect, float n, float f) {
     impl_->st.perspective = true;
 }
 
-void Gz::loadIdentity() {
-    impl_->st.modelStack.back() = glm::dmat4(1.0);
-}
-void Gz::pushMatrix() {
-    impl_->st.modelStack.push_back(impl_->st.modelStack.back());
-}
+void Gz::loadIdentity() { impl_->st.modelStack.back() = glm::dmat4(1.0); }
+void Gz::pushMatrix() { impl_->st.modelStack.push_back(impl_->st.modelStack.back()); }
 void Gz::popMatrix() {
     if (impl_->st.modelStack.size() <= 1) throw Error("popMatrix on an empty matrix stack");
     impl_->st.modelStack.pop_back();
@@ -285,12 +263,8 @@ void Gz::addVertex(const glm::vec3& p) {
     const glm::vec4& c = impl_->color;
     impl_->batch.addVertex(p.x, p.y, p.z, n.x, n.y, n.z, c.r, c.g, c.b, c.a);
 }
-void Gz::addNormal(const glm::vec3& n) {
-    impl_->normal = n;
-}
-void Gz::addColor(const glm::vec4& c) {
-    impl_->color = c;
-}
+void Gz::addNormal(const glm::vec3& n) { impl_->normal = n; }
+void Gz::addColor(const glm::vec4& c) { impl_->color = c; }
 void Gz::end() {
     if (!impl_->inBegin) throw Error("end without begin");
     impl_->inBegin = false;
@@ -302,13 +276,9 @@ void Gz::end() {
     impl_->draw(batch);
 }
 
-void Gz::drawMesh(const Mesh& mesh) {
-    impl_->draw(mesh);
-}
+void Gz::drawMesh(const Mesh& mesh) { impl_->draw(mesh); }
 
-void Gz::finish() {
-    impl_->finish();
-}
+void Gz::finish() { impl_->finish(); }
 
 Image Gz::toImage() {
     if (!impl_->st.frameReady) throw Error("toImage before initFrameSize");
@@ -342,14 +312,8 @@ void Gz::restore(const Snapshot& s) {
     impl_->frame = s.frame;
 }
 
-const glm::dmat4& Gz::viewMatrix() const {
-    return impl_->st.view;
-}
-const glm::dmat4& Gz::modelMatrix() const {
-    return impl_->st.modelStack.back();
-}
-const glm::dmat4& Gz::projectionMatrix() const {
-    return impl_->st.projection;
-}
+const glm::dmat4& Gz::viewMatrix() const { return impl_->st.view; }
+const glm::dmat4& Gz::modelMatrix() const { return impl_->st.modelStack.back(); }
+const glm::dmat4& Gz::projectionMatrix() const { return impl_->st.projection; }
 
 } // namespace gz

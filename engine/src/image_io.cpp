@@ -20,9 +20,7 @@ std::string lowerExtension(const std::filesystem::path& p) {
     return ext;
 }
 
-bool isFloatFormat(const std::string& ext) {
-    return ext == ".exr" || ext == ".hdr";
-}
+bool isFloatFormat(const std::string& ext) { return ext == ".exr" || ext == ".hdr"; }
 
 } // namespace
 

@@ -17,11 +17,7 @@ template <class L> const Kernels& kernelTable() {
     return table;
 }
 
-const Kernels& wideKernels() {
-    return kernelTable<Wide>();
-}
-const Kernels& scalarKernels() {
-    return kernelTable<Scalar>();
-}
+const Kernels& wideKernels() { return kernelTable<Wide>(); }
+const Kernels& scalarKernels() { return kernelTable<Scalar>(); }
 
 } // namespace gz::GZ_ISA

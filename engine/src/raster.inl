@@ -12,12 +12,8 @@
 inline constexpr int kRasterEdges = 5;
 
 // Integer min/max of this ISA's own (std::min/max instantiations would be shared between ISAs).
-inline constexpr int64_t minI(int64_t a, int64_t b) {
-    return a < b ? a : b;
-}
-inline constexpr int64_t maxI(int64_t a, int64_t b) {
-    return a > b ? a : b;
-}
+inline constexpr int64_t minI(int64_t a, int64_t b) { return a < b ? a : b; }
+inline constexpr int64_t maxI(int64_t a, int64_t b) { return a > b ? a : b; }
 
 template <class L>
 inline typename L::F evalPlane(const Plane& p, typename L::F fx, typename L::F fy) {

@@ -76,9 +76,7 @@ constexpr Word kCapabilities[] = {{"DEPTH_TEST", GZ_DEPTH_TEST}, {"LIGHTING", GZ
 constexpr Word kShadeModels[] = {{"GOURAUD", GZ_GOURAUD}, {"PHONG", GZ_PHONG}};
 constexpr Word kBuffers[] = {{"COLOR_BUFFER", GZ_COLOR_BUFFER}, {"DEPTH_BUFFER", GZ_DEPTH_BUFFER}};
 
-bool isSpace(char c) {
-    return c == ' ' || c == '\t' || c == '\r' || c == '\v' || c == '\f';
-}
+bool isSpace(char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\v' || c == '\f'; }
 
 std::string lower(std::string_view s) {
     std::string out(s);
@@ -495,9 +493,7 @@ Script parse(std::string_view text, const std::string& file) {
     return script;
 }
 
-Script load(const std::string& path) {
-    return parse(text::readFile(path), path);
-}
+Script load(const std::string& path) { return parse(text::readFile(path), path); }
 
 void run(const Script& script, Gz& gz, const RunOptions& options, const Host& host) {
     Runner runner(script, gz, options, host);

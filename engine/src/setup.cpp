@@ -46,9 +46,7 @@ ClipVertex intersect(const ClipVertex& in, double dIn, const ClipVertex& out, do
     return r;
 }
 
-int64_t floorDiv(int64_t a, int64_t b) {
-    return a >= 0 ? a / b : -((-a + b - 1) / b);
-}
+int64_t floorDiv(int64_t a, int64_t b) { return a >= 0 ? a / b : -((-a + b - 1) / b); }
 
 // A plane through three (x, y, f) points, as a0 + dx (x - x0) + dy (y - y0).
 Plane planeOf(const double f[3], const double x[3], const double y[3]) {

@@ -253,8 +253,6 @@ Mesh parseTris(std::string_view text, const std::string& file) {
     return mesh;
 }
 
-Mesh loadTris(const std::string& path) {
-    return parseTris(text::readFile(path), path);
-}
+Mesh loadTris(const std::string& path) { return parseTris(text::readFile(path), path); }
 
 } // namespace gz

@@ -19,17 +19,11 @@ using Vec4 = std::array<double, 4>;
 /// 3x3 matrix, column-major like Mat4: element (row r, col c) is at [c*3 + r].
 using Mat3 = std::array<double, 9>;
 
-double dot(const Vec3& a, const Vec3& b) {
-    return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
-}
+double dot(const Vec3& a, const Vec3& b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
 
-Vec3 scale(const Vec3& a, double k) {
-    return {a[0] * k, a[1] * k, a[2] * k};
-}
+Vec3 scale(const Vec3& a, double k) { return {a[0] * k, a[1] * k, a[2] * k}; }
 
-Vec3 sub(const Vec3& a, const Vec3& b) {
-    return {a[0] - b[0], a[1] - b[1], a[2] - b[2]};
-}
+Vec3 sub(const Vec3& a, const Vec3& b) { return {a[0] - b[0], a[1] - b[1], a[2] - b[2]}; }
 
 /// a / |a|; the zero vector stays zero.
 Vec3 normalize(const Vec3& a) {
@@ -147,9 +141,7 @@ ClipVertex lerp(const ClipVertex& a, const ClipVertex& b, double t) {
 
 /// Signed distance to a clip plane: w + z for the near plane (zSign = +1, z >= -w),
 /// w - z for the far plane (zSign = -1, z <= w). Inside iff >= 0.
-double planeDistance(const ClipVertex& v, double zSign) {
-    return v.clip[3] + zSign * v.clip[2];
-}
+double planeDistance(const ClipVertex& v, double zSign) { return v.clip[3] + zSign * v.clip[2]; }
 
 /// One Sutherland-Hodgman pass against one plane. Walks the edges A->B in order: an inside A is
 /// kept; an edge crossing the plane adds the crossing point, computed from the inside end as
@@ -215,9 +207,7 @@ bool isTopLeft(std::int64_t Xi, std::int64_t Yi, std::int64_t Xj, std::int64_t Y
 }
 
 /// A sample on edge i->j is covered iff E > 0, or E == 0 on a top-left edge.
-bool insideEdge(EdgeInt e, bool topLeft) {
-    return e > 0 || (e == 0 && topLeft);
-}
+bool insideEdge(EdgeInt e, bool topLeft) { return e > 0 || (e == 0 && topLeft); }
 
 /// Clamp a (possibly huge) double pixel index into [lo, hi] and convert it to int.
 int clampToInt(double v, int lo, int hi) {
