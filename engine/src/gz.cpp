@@ -11,6 +11,8 @@
 #include <cmath>
 #include <thread>
 
+#include <tbb/parallel_for.h>
+
 #include <glm/gtc/matrix_inverse.hpp>
 #include <glm/gtc/matrix_transform.hpp>
 #include <glm/gtc/type_ptr.hpp>
@@ -78,12 +80,16 @@ struct Gz::Impl {
     glm::vec3 normal{0.f, 0.f, 1.f};
     glm::vec4 color{1.f, 1.f, 1.f, 1.f};
 
-    // Vertex stage buffers, kept between draws.
-    SoaPlanes<kVertexIn> vin;
+    // Buffers kept between draws: vertex stage output, its tail input, setup blocks.
     SoaPlanes<kVertexOut> vout;
+    SoaPlanes<kVertexIn> tail;
+    std::vector<std::vector<TriSetup>> setupParts;
 
     void finish() { st.stats.fragments += frame.render(*kernels, arena); }
     void draw(const Mesh& mesh);
+    void runVertexStage(const VertexJob& job, size_t n);
+    void runSetup(const float* const* vo, const uint32_t* indices, size_t first, size_t count,
+                  uint32_t state);
     std::vector<LightK> eyeLights() const;
 };
 
@@ -110,25 +116,6 @@ void Gz::Impl::draw(const Mesh& mesh) {
     st.stats.triangles += triangles;
     if (triangles == 0) return;
 
-    // Vertex stage: SoA in, SoA out, whole vectors.
-    vin.resize(n);
-    vout.resize(n);
-    const std::vector<float>* planes[kVertexIn] = {&mesh.x,  &mesh.y, &mesh.z, &mesh.nx, &mesh.ny,
-                                                   &mesh.nz, &mesh.r, &mesh.g, &mesh.b,  &mesh.a};
-    VertexJob job{};
-    for (int p = 0; p < kVertexIn; ++p) {
-        std::copy(planes[p]->begin(), planes[p]->end(), vin.plane(p));
-        job.in[p] = vin.plane(p);
-    }
-    for (int p = 0; p < kVertexOut; ++p) job.out[p] = vout.plane(p);
-    job.count = vin.padded();
-    const glm::dmat4 mv = st.view * st.modelStack.back();
-    copyMatrix(st.projection * mv, job.mvp);
-    copyMatrix(mv, job.mv);
-    const glm::dmat3 nrm = glm::inverseTranspose(glm::dmat3(mv));
-    const double* np = glm::value_ptr(nrm);
-    for (int i = 0; i < 9; ++i) job.nrm[i] = float(np[i]);
-
     const std::vector<LightK> lights = eyeLights();
     const bool lighting = (st.caps & GZ_LIGHTING) != 0;
     DrawStateK ds{};
@@ -136,12 +123,23 @@ void Gz::Impl::draw(const Mesh& mesh) {
     ds.mode = lighting && st.shadeModel == GZ_PHONG ? FragMode::Phong : FragMode::Color;
     ds.depthTest = (st.caps & GZ_DEPTH_TEST) != 0;
     ds.perspective = st.perspective;
+
+    // Vertex stage: reads the mesh's arrays in place (unaligned), writes padded aligned SoA.
+    VertexJob job{};
+    const std::vector<float>* planes[kVertexIn] = {&mesh.x,  &mesh.y, &mesh.z, &mesh.nx, &mesh.ny,
+                                                   &mesh.nz, &mesh.r, &mesh.g, &mesh.b,  &mesh.a};
+    for (int p = 0; p < kVertexIn; ++p) job.in[p] = planes[p]->data();
+    vout.resize(n);
+    for (int p = 0; p < kVertexOut; ++p) job.out[p] = vout.plane(p);
+    const glm::dmat4 mv = st.view * st.modelStack.back();
+    copyMatrix(st.projection * mv, job.mvp);
+    copyMatrix(mv, job.mv);
+    const glm::dmat3 nrm = glm::inverseTranspose(glm::dmat3(mv));
+    const double* np = glm::value_ptr(nrm);
+    for (int i = 0; i < 9; ++i) job.nrm[i] = float(np[i]);
     job.gouraud = lighting && st.shadeModel == GZ_GOURAUD ? &ds.shade : nullptr;
     job.perspective = st.perspective;
-    {
-        simd::FlushDenormals ftz;
-        kernels->vertexStage(job);
-    }
+    runVertexStage(job, n);
 
     // Setup and binning, a bounded number of triangles pending at a time.
     const float* const* vo = job.out;
@@ -149,15 +147,68 @@ void Gz::Impl::draw(const Mesh& mesh) {
     uint32_t state = frame.addState(ds, lights);
     for (size_t first = 0; first < triangles; first += limits::kMaxPendingTriangles) {
         const size_t count = std::min<size_t>(limits::kMaxPendingTriangles, triangles - first);
-        const size_t before = frame.pending().size();
-        setupTriangles(vo, indices, first, count, {frame.width(), frame.height(), state},
-                       frame.pending());
-        frame.bin(before);
+        runSetup(vo, indices, first, count, state);
         if (frame.pending().size() >= size_t(limits::kMaxPendingTriangles)) {
             finish();
             state = frame.addState(ds, lights);
         }
     }
+}
+
+// Whole blocks of vertices in parallel straight from the mesh; the last partial block through
+// a zero-padded copy, so the kernel never runs a tail.
+void Gz::Impl::runVertexStage(const VertexJob& job, size_t n) {
+    constexpr size_t kBlock = 4096;
+    const size_t whole = n / limits::kStampSize * limits::kStampSize;
+    const size_t blocks = (whole + kBlock - 1) / kBlock;
+    auto runBlock = [&](size_t begin, size_t count) {
+        VertexJob j = job;
+        for (int p = 0; p < kVertexIn; ++p) j.in[p] += begin;
+        for (int p = 0; p < kVertexOut; ++p) j.out[p] += begin;
+        j.count = count;
+        kernels->vertexStage(j);
+    };
+    arena.execute([&] {
+        tbb::parallel_for(size_t(0), blocks, [&](size_t b) {
+            simd::FlushDenormals ftz;
+            runBlock(b * kBlock, std::min(kBlock, whole - b * kBlock));
+        });
+    });
+    if (whole < n) {
+        tail.resize(limits::kStampSize);
+        VertexJob j = job;
+        for (int p = 0; p < kVertexIn; ++p) {
+            std::copy(job.in[p] + whole, job.in[p] + n, tail.plane(p));
+            std::fill(tail.plane(p) + (n - whole), tail.plane(p) + limits::kStampSize, 0.f);
+            j.in[p] = tail.plane(p);
+        }
+        for (int p = 0; p < kVertexOut; ++p) j.out[p] += whole;
+        j.count = limits::kStampSize;
+        simd::FlushDenormals ftz;
+        kernels->vertexStage(j);
+    }
+}
+
+// Triangles [first, first + count) set up in parallel blocks, appended and binned in order.
+void Gz::Impl::runSetup(const float* const* vo, const uint32_t* indices, size_t first, size_t count,
+                        uint32_t state) {
+    constexpr size_t kBlock = 2048;
+    const size_t blocks = (count + kBlock - 1) / kBlock;
+    if (setupParts.size() < blocks) setupParts.resize(blocks);
+    const SetupTarget target{frame.width(), frame.height(), state};
+    arena.execute([&] {
+        tbb::parallel_for(size_t(0), blocks, [&](size_t b) {
+            setupParts[b].clear();
+            const size_t begin = first + b * kBlock;
+            setupTriangles(vo, indices, begin, std::min(kBlock, first + count - begin), target,
+                           setupParts[b]);
+        });
+    });
+    std::vector<TriSetup>& pending = frame.pending();
+    const size_t before = pending.size();
+    for (size_t b = 0; b < blocks; ++b)
+        pending.insert(pending.end(), setupParts[b].begin(), setupParts[b].end());
+    frame.bin(before);
 }
 
 Gz::Gz(const Options& options) : impl_(std::make_unique<Impl>(options)) {}

@@ -38,7 +38,7 @@ enum VertexOut : int { kOutCx, kOutCy, kOutCz, kOutCw, kOutVaryings, kVertexOut 
 struct VertexJob {
     const float* in[kVertexIn];
     float* out[kVertexOut];
-    size_t count;                  // a multiple of 8; arrays 32-byte aligned
+    size_t count;                  // a multiple of 8; outputs 32-byte aligned, inputs any
     float mvp[16], mv[16], nrm[9]; // column-major; nrm = inverse transpose of mat3(mv)
     const ShadeParams* gouraud;    // non-null: light the vertices (Gouraud)
     bool perspective;              // V = -normalize(P_eye) instead of (0,0,1)

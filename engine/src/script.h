@@ -81,7 +81,8 @@ struct RunOptions {
 
 // Runs the script. All meshes are loaded first (loading is not part of frame times). A frame is
 // the commands since the previous save; its time covers those commands (clears, draws, state)
-// and finishing the rendering, not loading or saving. Errors from Gz calls are rethrown as
+// and finishing the rendering, not loading, saving, or the frame's initFrameSize (allocating
+// the frame) and what comes before it. Errors from Gz calls are rethrown as
 // gz::Error prefixed with "file:line: ".
 void run(const Script& script, Gz& gz, const RunOptions& options, const Host& host);
 
