@@ -401,3 +401,30 @@ TEST(CliJson, ParserSelfCheck) {
 }
 
 } // namespace
+
+namespace {
+
+// Runs gzrender under a pseudo-terminal (util-linux `script`), so stderr is a terminal.
+std::string runOnTerminal(const std::string& command, const fs::path& log) {
+    const std::string cmd =
+        "script -qefc " + quote(command) + " " + quote(log.string()) + " >/dev/null 2>&1";
+    if (std::system(cmd.c_str()) != 0) return "<script failed>";
+    return readAll(log);
+}
+
+} // namespace
+
+TEST_F(Cli, ProgressOnlyOnATerminalAndNotWithQuiet) {
+    if (std::system("command -v script >/dev/null 2>&1") != 0) GTEST_SKIP() << "no `script`";
+    const std::string s = script(
+        "two.scene", kFrame + "draw tri.tris\nsave a.png\nclear\ndraw tri.tris\nsave b.png\n");
+    const std::string base = quote(binary_) + " " + quote(s) + " --repeat 2";
+    const std::string shown = runOnTerminal(base, dir_ / "tty.log");
+    EXPECT_NE(shown.find("frame 2/2, rendering 3/3"), std::string::npos) << shown;
+    const std::string quiet = runOnTerminal(base + " --quiet", dir_ / "quiet.log");
+    EXPECT_EQ(quiet.find("frame"), std::string::npos) << quiet;
+    // Not a terminal: nothing on stderr.
+    const Result r = run({s, "--repeat", "2"});
+    EXPECT_EQ(r.code, 0) << r.err;
+    EXPECT_TRUE(r.err.empty()) << r.err;
+}

@@ -257,7 +257,8 @@ struct Recorder {
                     saves.push_back(path);
                     images.push_back(image);
                 },
-                [this](const SaveReport& r) { reports.push_back(r); }};
+                [this](const SaveReport& r) { reports.push_back(r); },
+                {}};
     }
 };
 

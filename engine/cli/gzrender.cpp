@@ -16,11 +16,13 @@
 #include <string>
 #include <thread>
 
+#include <unistd.h>
+
 namespace {
 
 constexpr const char* kUsage =
     "usage: gzrender SCRIPT [--backend simd|scalar] [--threads N] [--out-dir DIR] [--repeat N] "
-    "[--stats] [--isa auto|avx2|baseline]\n";
+    "[--stats] [--quiet] [--isa auto|avx2|baseline]\n";
 
 constexpr const char* kHelp =
     "Renders a Gz scene script; each `save` in it writes an image.\n"
@@ -30,6 +32,8 @@ constexpr const char* kHelp =
     "  --out-dir DIR             where `save` writes (default: the script's folder; created)\n"
     "  --repeat N                render each saved frame N more times, for timing\n"
     "  --stats                   print one JSON object per saved image to stdout\n"
+    "  --quiet                   no progress on stderr (shown only when stderr is a terminal,\n"
+    "                            for scripts with several saves or with --repeat)\n"
     "  --isa auto|avx2|baseline  the kernels' instruction set (default: the best this CPU runs)\n"
     "  --help                    this text\n"
     "\n"
@@ -46,6 +50,7 @@ struct Cli {
     std::string outDir;
     int repeat = 0;
     bool stats = false;
+    bool quiet = false;
 };
 
 int parseInt(const std::string& flag, const std::string& value, int lo, int hi) {
@@ -99,6 +104,9 @@ Cli parseArgs(int argc, char** argv) {
         } else if (arg == "--stats") {
             noValue();
             cli.stats = true;
+        } else if (arg == "--quiet") {
+            noValue();
+            cli.quiet = true;
         } else if (arg == "--backend") {
             const std::string& v = takeValue();
             if (v == "simd")
@@ -157,6 +165,29 @@ void printStats(const gz::script::SaveReport& r, const char* backend, int thread
     std::fflush(stdout);
 }
 
+// Progress on stderr, rewritten in place: only for a person watching a terminal.
+class Progress {
+  public:
+    explicit Progress(bool enabled) : enabled_(enabled) {}
+    ~Progress() { done(); }
+    void update(size_t frame, size_t frames, int rendering, int renderings) {
+        if (!enabled_) return;
+        std::fprintf(stderr, "\rgzrender: frame %zu/%zu, rendering %d/%d ", frame, frames,
+                     rendering, renderings);
+        std::fflush(stderr);
+        shown_ = true;
+    }
+    // Ends the progress line, so what follows (an error) starts on a line of its own.
+    void done() {
+        if (shown_) std::fputc('\n', stderr);
+        shown_ = false;
+    }
+
+  private:
+    bool enabled_;
+    bool shown_ = false;
+};
+
 int render(const Cli& cli) {
     // The whole script parses before anything is created or written.
     const gz::script::Script script = gz::script::load(cli.script);
@@ -176,6 +207,13 @@ int render(const Cli& cli) {
     if (cli.stats) {
         host.onSave = [&](const gz::script::SaveReport& r) { printStats(r, backend, threads); };
     }
+    const size_t saves =
+        size_t(std::count_if(script.commands.begin(), script.commands.end(),
+                             [](const auto& c) { return c.op == gz::script::Op::Save; }));
+    Progress progress(!cli.quiet && isatty(STDERR_FILENO) && (saves > 1 || cli.repeat > 0));
+    host.onProgress = [&](size_t frame, size_t frames, int rendering, int renderings) {
+        progress.update(frame, frames, rendering, renderings);
+    };
     gz::script::RunOptions options;
     options.outDir = cli.outDir;
     options.repeat = cli.repeat;

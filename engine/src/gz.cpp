@@ -129,8 +129,6 @@ void Gz::Impl::draw(const Mesh& mesh) {
     const std::vector<float>* planes[kVertexIn] = {&mesh.x,  &mesh.y, &mesh.z, &mesh.nx, &mesh.ny,
                                                    &mesh.nz, &mesh.r, &mesh.g, &mesh.b,  &mesh.a};
     for (int p = 0; p < kVertexIn; ++p) job.in[p] = planes[p]->data();
-    vout.resize(n);
-    for (int p = 0; p < kVertexOut; ++p) job.out[p] = vout.plane(p);
     const glm::dmat4 mv = st.view * st.modelStack.back();
     copyMatrix(st.projection * mv, job.mvp);
     copyMatrix(mv, job.mv);
@@ -139,15 +137,26 @@ void Gz::Impl::draw(const Mesh& mesh) {
     for (int i = 0; i < 9; ++i) job.nrm[i] = float(np[i]);
     job.gouraud = lighting && st.shadeModel == GZ_GOURAUD ? &ds.shade : nullptr;
     job.perspective = st.perspective;
-    runVertexStage(job, n);
 
-    // Setup and binning, a bounded number of triangles pending at a time.
-    const float* const* vo = job.out;
+    // A bounded number of triangles pending at a time. An indexed mesh runs its vertex stage
+    // once, whole (a shared vertex is transformed and lit once); consecutive triples run it
+    // per block of triangles, so memory stays near the mesh's own size however big it is.
     const uint32_t* indices = mesh.indices.empty() ? nullptr : mesh.indices.data();
+    auto transform = [&](size_t firstVertex, size_t vertices) {
+        VertexJob j = job;
+        for (int p = 0; p < kVertexIn; ++p) j.in[p] += firstVertex;
+        vout.resize(vertices);
+        for (int p = 0; p < kVertexOut; ++p) j.out[p] = vout.plane(p);
+        runVertexStage(j, vertices);
+    };
+    if (indices) transform(0, n);
     uint32_t state = frame.addState(ds, lights);
     for (size_t first = 0; first < triangles; first += limits::kMaxPendingTriangles) {
         const size_t count = std::min<size_t>(limits::kMaxPendingTriangles, triangles - first);
-        runSetup(vo, indices, first, count, state);
+        if (!indices) transform(3 * first, 3 * count);
+        const float* vo[kVertexOut];
+        for (int p = 0; p < kVertexOut; ++p) vo[p] = vout.plane(p);
+        runSetup(vo, indices, indices ? first : 0, count, state);
         if (frame.pending().size() >= size_t(limits::kMaxPendingTriangles)) {
             finish();
             state = frame.addState(ds, lights);

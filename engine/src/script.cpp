@@ -328,9 +328,12 @@ class Runner {
     }
 
     void run() {
+        frames_ = size_t(std::count_if(script_.commands.begin(), script_.commands.end(),
+                                       [](const Command& c) { return c.op == Op::Save; }));
         size_t frameStart = 0;
         for (size_t i = 0; i < script_.commands.size(); ++i) {
             if (script_.commands[i].op != Op::Save) continue;
+            ++frame_;
             renderAndSave(frameStart, i);
             frameStart = i + 1;
         }
@@ -447,6 +450,7 @@ class Runner {
         if (options_.repeat > 0) atLine(save, [&] { before = gz_.snapshot(); });
 
         std::vector<double> ms = {render(begin, saveIndex, save)};
+        progress(1);
         SaveReport report;
         report.image = joinPath(options_.outDir.empty() ? script_.dir : options_.outDir, save.path);
         atLine(save, [&] {
@@ -461,6 +465,7 @@ class Runner {
         for (int r = 0; r < options_.repeat; ++r) {
             atLine(save, [&] { gz_.restore(*before); });
             ms.push_back(render(begin, saveIndex, save));
+            progress(r + 2);
         }
 
         std::sort(ms.begin(), ms.end());
@@ -470,6 +475,11 @@ class Runner {
         if (host_.onSave) host_.onSave(report);
     }
 
+    void progress(int rendering) const {
+        if (host_.onProgress) host_.onProgress(frame_, frames_, rendering, 1 + options_.repeat);
+    }
+
+    size_t frame_ = 0, frames_ = 0;
     const Script& script_;
     Gz& gz_;
     const RunOptions& options_;

@@ -72,6 +72,9 @@ struct Host {
     std::function<Mesh(const std::string& path, const glm::vec4& defaultColor)> loadMesh;
     std::function<void(const Image& image, const std::string& path)> save; // throws gz::Error
     std::function<void(const SaveReport&)> onSave;                         // optional
+    // Optional: after each rendering of a frame, `frame` of `frames` saves (1-based) and
+    // `rendering` of `renderings` (1 + repeat) done.
+    std::function<void(size_t frame, size_t frames, int rendering, int renderings)> onProgress;
 };
 
 struct RunOptions {
