@@ -10,7 +10,10 @@
 #include <limits>
 #include <memory>
 
+#include <fcntl.h>
+#include <sys/mman.h>
 #include <sys/stat.h>
+#include <unistd.h>
 
 namespace gz {
 
@@ -88,6 +91,27 @@ std::string readFile(const std::string& path) {
     while ((n = std::fread(buffer, 1, sizeof buffer, f.get())) > 0) data.append(buffer, n);
     if (std::ferror(f.get())) cannotRead(path, std::strerror(errno));
     return data;
+}
+
+FileBytes::FileBytes(const std::string& path) {
+    const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+    if (fd < 0) cannotRead(path, std::strerror(errno));
+    struct stat info {};
+    const bool mappable = fstat(fd, &info) == 0 && S_ISREG(info.st_mode) && info.st_size > 0;
+    if (mappable) {
+        void* p = ::mmap(nullptr, size_t(info.st_size), PROT_READ, MAP_PRIVATE, fd, 0);
+        if (p != MAP_FAILED) {
+            ::madvise(p, size_t(info.st_size), MADV_SEQUENTIAL);
+            map_ = p;
+            size_ = size_t(info.st_size);
+        }
+    }
+    ::close(fd);
+    if (!map_) data_ = readFile(path); // pipes, empty files, or mmap refused: read it
+}
+
+FileBytes::~FileBytes() {
+    if (map_) ::munmap(map_, size_);
 }
 
 NumberStatus parseNumber(std::string_view token, float& value) {
@@ -253,6 +277,9 @@ Mesh parseTris(std::string_view text, const std::string& file) {
     return mesh;
 }
 
-Mesh loadTris(const std::string& path) { return parseTris(text::readFile(path), path); }
+Mesh loadTris(const std::string& path) {
+    const text::FileBytes bytes(path);
+    return parseTris(bytes.view(), path);
+}
 
 } // namespace gz

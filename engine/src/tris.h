@@ -25,6 +25,25 @@ namespace text {
 // The whole file; a missing or unreadable file is a gz::Error "path: cannot read: reason".
 std::string readFile(const std::string& path);
 
+// The bytes of a file without copying them: a regular file is memory-mapped (read at the speed
+// of the page cache, no heap buffer the size of the file); a pipe is read whole. Errors as
+// readFile.
+class FileBytes {
+  public:
+    explicit FileBytes(const std::string& path);
+    ~FileBytes();
+    FileBytes(const FileBytes&) = delete;
+    FileBytes& operator=(const FileBytes&) = delete;
+    std::string_view view() const {
+        return map_ ? std::string_view(static_cast<const char*>(map_), size_) : data_;
+    }
+
+  private:
+    void* map_ = nullptr;
+    size_t size_ = 0;
+    std::string data_;
+};
+
 enum class NumberStatus { Ok, NotANumber, NotFinite };
 // The whole token as a float (std::from_chars syntax, plus an optional leading '+'). NaN, Inf
 // and values beyond the float range are NotFinite; values below it round to zero.
