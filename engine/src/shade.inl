@@ -117,14 +117,28 @@ inline void lightPhong(const ShadeParams& sp, typename L::F nx, typename L::F ny
         } else {
             rdv = rz;
         }
-        F specular = powNonNegative<L>(L::max(rdv, zero), s, powOfZero);
-        auto lit = ndl > zero; // no highlight on the side facing away from the light
-        outR = outR + clamp01<L>(diffuse * F(l.kdR));
-        outG = outG + clamp01<L>(diffuse * F(l.kdG));
-        outB = outB + clamp01<L>(diffuse * F(l.kdB));
-        outR = outR + L::select(lit, clamp01<L>(specular * F(l.ksR)), zero);
-        outG = outG + L::select(lit, clamp01<L>(specular * F(l.ksG)), zero);
-        outB = outB + L::select(lit, clamp01<L>(specular * F(l.ksB)), zero);
+        // No highlight on the side facing away from the light.
+        F specular =
+            L::select(ndl > zero, powNonNegative<L>(L::max(rdv, zero), s, powOfZero), zero);
+        // Both terms are products of non-negative lanes and the light's kD*I, kS*I: when those
+        // are >= 0 (every real light), only the upper clamp can act.
+        if (l.kdR >= 0.f && l.kdG >= 0.f && l.kdB >= 0.f && l.ksR >= 0.f && l.ksG >= 0.f &&
+            l.ksB >= 0.f) {
+            const F one(1.f);
+            outR = outR + L::min(diffuse * F(l.kdR), one);
+            outG = outG + L::min(diffuse * F(l.kdG), one);
+            outB = outB + L::min(diffuse * F(l.kdB), one);
+            outR = outR + L::min(specular * F(l.ksR), one);
+            outG = outG + L::min(specular * F(l.ksG), one);
+            outB = outB + L::min(specular * F(l.ksB), one);
+        } else {
+            outR = outR + clamp01<L>(diffuse * F(l.kdR));
+            outG = outG + clamp01<L>(diffuse * F(l.kdG));
+            outB = outB + clamp01<L>(diffuse * F(l.kdB));
+            outR = outR + clamp01<L>(specular * F(l.ksR));
+            outG = outG + clamp01<L>(specular * F(l.ksG));
+            outB = outB + clamp01<L>(specular * F(l.ksB));
+        }
     }
     r = outR;
     g = outG;
