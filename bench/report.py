@@ -10,12 +10,12 @@ micro = json.load(open(micro_path))
 frames = [json.loads(line) for line in open(frames_path) if line.strip()]
 
 # The derived compute bound of the 8-lane Phong kernel (bench/README.md): vector ALU
-# instructions per 8-fragment step, 47 + 89 per light, through two pipes at 3.4 GHz.
+# instructions per 8-fragment step, 45 + 81 per light, through two pipes at 3.4 GHz.
 GHZ, PIPES = 3.4, 2
 
 
 def bound(lights):
-    return 8 * GHZ * 1e9 / ((47 + 89 * lights) / PIPES)
+    return 8 * GHZ * 1e9 / ((45 + 81 * lights) / PIPES)
 
 
 def median(name):
