@@ -13,6 +13,9 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 option(GZ_NATIVE "Build every target with -march=native (binaries then run only on this CPU)" OFF)
 option(GZ_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(GZ_BUILD_BENCH "Build the Google Benchmark programs" ON)
+option(GZ_SANITIZE "Build every Gz target with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+
+include(GNUInstallDirs)
 
 # --- Dependencies (Debian 12 packages; ./setup.sh installs them) -------------------------------
 # xsimd 8.1's exported target links `xtl`; Debian's xtl-dev provides it, otherwise stand in an
@@ -36,6 +39,15 @@ target_compile_options(gz_options INTERFACE
     -fno-math-errno)
 if(GZ_NATIVE)
     target_compile_options(gz_options INTERFACE -march=native)
+endif()
+# ASan + UBSan on everything that links gz_options (the engine, its kernels, the programs, the
+# tests). -fno-sanitize-recover makes a UBSan finding abort the process, so it fails its test
+# instead of printing a line nobody reads. The flags must reach the link too (runtimes).
+set(GZ_SANITIZE_FLAGS -fsanitize=address,undefined -fno-sanitize-recover=undefined
+                      -fno-omit-frame-pointer)
+if(GZ_SANITIZE)
+    target_compile_options(gz_options INTERFACE ${GZ_SANITIZE_FLAGS})
+    target_link_options(gz_options INTERFACE ${GZ_SANITIZE_FLAGS})
 endif()
 
 # --- Kernels: one source, built once per ISA level ----------------------------------------------
@@ -65,10 +77,23 @@ add_library(gz_engine STATIC
     engine/src/tris.cpp
     $<TARGET_OBJECTS:gz_kernels_avx2>
     $<TARGET_OBJECTS:gz_kernels_sse2>)
+# Only the public headers are part of the interface; engine/src and the repository root (simd/)
+# stay private, so they never show up in the installed target.
 target_include_directories(gz_engine
     PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/engine/include>
+           $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
     PRIVATE ${PROJECT_SOURCE_DIR} engine/src)
-target_link_libraries(gz_engine PUBLIC glm::glm PRIVATE gz_options TBB::tbb Threads::Threads)
+# gz_options is build-only ($<BUILD_INTERFACE:>): as a private dependency of a static library it
+# would otherwise be exported as $<LINK_ONLY:gz_options> and have to be installed too. TBB and
+# Threads are exported as $<LINK_ONLY:...>: the package config finds them for the final link.
+target_link_libraries(gz_engine PUBLIC glm::glm
+    PRIVATE $<BUILD_INTERFACE:gz_options> TBB::tbb Threads::Threads)
+# A sanitized static engine needs the sanitizer runtimes in whatever links it, installed
+# consumers included (in-tree programs get them from gz_options as well).
+if(GZ_SANITIZE)
+    target_link_options(gz_engine INTERFACE ${GZ_SANITIZE_FLAGS})
+endif()
+set_target_properties(gz_engine PROPERTIES EXPORT_NAME engine)
 add_library(Gz::engine ALIAS gz_engine)
 
 # --- I/O: OpenImageIO writes images, assimp reads meshes ---------------------------------------
@@ -79,8 +104,9 @@ pkg_check_modules(OpenImageIO REQUIRED IMPORTED_TARGET OpenImageIO)
 find_package(assimp REQUIRED)
 add_library(gz_io STATIC engine/src/image_io.cpp engine/src/mesh_import.cpp)
 target_include_directories(gz_io PRIVATE ${PROJECT_SOURCE_DIR} engine/src)
-target_link_libraries(gz_io PUBLIC gz_engine PRIVATE gz_options PkgConfig::OpenImageIO
-    assimp::assimp)
+target_link_libraries(gz_io PUBLIC gz_engine
+    PRIVATE $<BUILD_INTERFACE:gz_options> PkgConfig::OpenImageIO assimp::assimp)
+set_target_properties(gz_io PROPERTIES EXPORT_NAME io)
 add_library(Gz::io ALIAS gz_io)
 
 # --- Programs -----------------------------------------------------------------------------------
@@ -104,3 +130,30 @@ if(GZ_BUILD_BENCH)
         add_subdirectory(bench)
     endif()
 endif()
+
+# --- Install: static libraries, public headers, CMake package ----------------------------------
+# `cmake --install build --prefix P`, then in another project:
+#     find_package(Gz REQUIRED)                   # Gz::engine (and Gz::io if its deps are found)
+#     find_package(Gz REQUIRED COMPONENTS io)     # Gz::io required
+# Two export sets, so that a Gz::engine user needs neither OpenImageIO nor assimp installed:
+# GzConfig.cmake loads GzIoTargets.cmake only when the I/O dependencies are found.
+# The kernel objects ($<TARGET_OBJECTS:...> in gz_engine's sources) are inside libgz_engine.a,
+# so the kernel OBJECT libraries themselves are neither installed nor exported.
+set(GZ_INSTALL_CMAKEDIR ${CMAKE_INSTALL_LIBDIR}/cmake/Gz)
+install(TARGETS gz_engine EXPORT GzTargets
+    ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(TARGETS gz_io EXPORT GzIoTargets
+    ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(DIRECTORY engine/include/gz DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}
+    FILES_MATCHING PATTERN "*.h")
+install(EXPORT GzTargets NAMESPACE Gz:: DESTINATION ${GZ_INSTALL_CMAKEDIR})
+install(EXPORT GzIoTargets NAMESPACE Gz:: DESTINATION ${GZ_INSTALL_CMAKEDIR})
+
+include(CMakePackageConfigHelpers)
+configure_package_config_file(engine/cmake/GzConfig.cmake.in
+    ${PROJECT_BINARY_DIR}/GzConfig.cmake INSTALL_DESTINATION ${GZ_INSTALL_CMAKEDIR})
+# 0.x: a minor version may break the API, so only the same major.minor is compatible.
+write_basic_package_version_file(${PROJECT_BINARY_DIR}/GzConfigVersion.cmake
+    COMPATIBILITY SameMinorVersion)
+install(FILES ${PROJECT_BINARY_DIR}/GzConfig.cmake ${PROJECT_BINARY_DIR}/GzConfigVersion.cmake
+    DESTINATION ${GZ_INSTALL_CMAKEDIR})

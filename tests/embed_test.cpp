@@ -52,7 +52,10 @@ TEST(Embed, SimdEqualsScalarForAnyCountAndAlignment) {
             for (size_t count : {0, 1, 7, 8, 9, 15, 1000}) {
                 const auto wide = shade(f.in(offset, count), p, gz::Backend::Simd);
                 const auto one = shade(f.in(offset, count), p, gz::Backend::Scalar);
-                EXPECT_EQ(0, std::memcmp(wide.data(), one.data(), wide.size() * sizeof(float)))
+                ASSERT_EQ(wide.size(), one.size());
+                // memcmp of null (empty) pointers is undefined even for 0 bytes.
+                EXPECT_TRUE(wide.empty() ||
+                            std::memcmp(wide.data(), one.data(), wide.size() * sizeof(float)) == 0)
                     << "offset " << offset << " count " << count;
             }
 }
