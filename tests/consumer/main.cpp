@@ -86,9 +86,9 @@ void embedding() {
     constexpr size_t n = 19;
     std::vector<float> nx(n + 1, 0), ny(n + 1, 0), nz(n + 1, 2), r(n + 1, 0.2f), g(n + 1, 0.4f),
         b(n + 1, 0.6f);
-    const gz::FragmentsIn in{nx.data() + 1, ny.data() + 1, nz.data() + 1, r.data() + 1,
-                             g.data() + 1,  b.data() + 1,  nullptr,       nullptr,
-                             nullptr,       n};
+    const gz::FragmentsIn in{
+        nx.data() + 1, ny.data() + 1, nz.data() + 1, r.data() + 1, g.data() + 1,
+        b.data() + 1,  nullptr,       nullptr,       nullptr,      n};
     std::vector<float> wide(3 * n), one(3 * n);
     gz::shadeFragments(in, {&orange, 1}, kMaterial, P::Orthographic,
                        {wide.data(), wide.data() + n, wide.data() + 2 * n}, gz::Backend::Simd);
@@ -178,8 +178,9 @@ void facade(const char* savePath) {
     simd.save(path.string());
     check(std::filesystem::exists(path) && std::filesystem::file_size(path) > 0,
           "Image::save wrote a non-empty PNG");
-    std::printf("gz_consumer: saved %s (%ju bytes)\n", path.c_str(),
-                std::uintmax_t(std::filesystem::exists(path) ? std::filesystem::file_size(path) : 0));
+    std::printf(
+        "gz_consumer: saved %s (%ju bytes)\n", path.c_str(),
+        std::uintmax_t(std::filesystem::exists(path) ? std::filesystem::file_size(path) : 0));
     std::filesystem::remove(path);
 #else
     (void)savePath;
