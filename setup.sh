@@ -2,7 +2,8 @@
 # Installs what Gz needs on Debian 12 (run as root; installs only what is missing).
 set -euo pipefail
 packages=(g++ cmake make pkg-config libgtest-dev libbenchmark-dev libxsimd-dev xtl-dev libglm-dev
-          libopenimageio-dev libassimp-dev libtbb-dev)
+          libopenimageio-dev libassimp-dev libtbb-dev
+          assimp-testmodels) # real-world models (broken ones too) for the mesh-import tests
 missing=()
 for p in "${packages[@]}"; do
     dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q 'install ok installed' || missing+=("$p")

@@ -31,6 +31,15 @@ target_compile_definitions(gz_cli_test PRIVATE GZ_DATA_DIR="${PROJECT_SOURCE_DIR
 add_dependencies(gz_cli_test gzrender)
 gtest_discover_tests(gz_cli_test DISCOVERY_TIMEOUT 60)
 
+# Mesh import through assimp and image files through OpenImageIO: Gz::io, its own binary (it
+# pays OpenImageIO's start-up once, and keeps it out of the unit tests).
+add_executable(gz_io_test mesh_io_test.cpp)
+target_include_directories(gz_io_test PRIVATE ${PROJECT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/engine/src)
+target_link_libraries(gz_io_test PRIVATE gz_io gz_reference gz_options GTest::gtest GTest::gtest_main)
+target_compile_definitions(gz_io_test PRIVATE GZ_DATA_DIR="${PROJECT_SOURCE_DIR}/data"
+    GZ_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
+gtest_discover_tests(gz_io_test DISCOVERY_TIMEOUT 60)
+
 # Kernels that the scalar twin and the wide kernels must compute bit for bit live in the
 # kernel objects; this test keeps inline code of the AVX2 build from leaking out of gz::avx2.
 add_test(NAME odr_isolation

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <functional>
 #include <limits>
 #include <memory>
 
@@ -110,6 +111,15 @@ FileBytes::FileBytes(const std::string& path) {
     if (!map_) data_ = readFile(path); // pipes, empty files, or mmap refused: read it
 }
 
+void FileBytes::release(size_t bytes) {
+    // Whole pages before `bytes` only; they are file-backed, so dropping them loses nothing.
+    const size_t page = size_t(sysconf(_SC_PAGESIZE));
+    const size_t end = std::min(bytes, size_) / page * page;
+    if (map_ && end > released_)
+        ::madvise(static_cast<char*>(map_) + released_, end - released_, MADV_DONTNEED);
+    released_ = std::max(released_, end);
+}
+
 FileBytes::~FileBytes() {
     if (map_) ::munmap(map_, size_);
 }
@@ -178,6 +188,7 @@ class Tokens {
     }
 
     size_t bytesLeft() const { return text_.size() - pos_; }
+    size_t consumed() const { return pos_; }
 
     [[noreturn]] void fail(const std::string& what) const {
         throw Error(file_ + ":" + std::to_string(tokenLine_) + ": " + what);
@@ -237,7 +248,8 @@ uint64_t readTriangleCount(Tokens& in) {
 
 } // namespace
 
-Mesh parseTris(std::string_view text, const std::string& file) {
+Mesh parseTris(std::string_view text, const std::string& file,
+               const std::function<void(size_t)>& consumed) {
     static constexpr const char* kField[10] = {"x", "y", "z", "nx", "ny", "nz", "r", "g", "b", "a"};
     Tokens in(text, file);
     const uint64_t triangles = readTriangleCount(in);
@@ -248,6 +260,7 @@ Mesh parseTris(std::string_view text, const std::string& file) {
     Mesh mesh;
     mesh.reserve(std::min<uint64_t>(vertices, in.bytesLeft() / kMinBytesPerVertex));
     for (uint64_t v = 0; v < vertices; ++v) {
+        if (consumed && v % (1 << 16) == 0) consumed(in.consumed());
         float value[10];
         for (int k = 0; k < 10; ++k) {
             const std::string_view token = in.next();
@@ -278,8 +291,9 @@ Mesh parseTris(std::string_view text, const std::string& file) {
 }
 
 Mesh loadTris(const std::string& path) {
-    const text::FileBytes bytes(path);
-    return parseTris(bytes.view(), path);
+    text::FileBytes bytes(path);
+    // Let go of the text already parsed: memory stays near the mesh's size, not file + mesh.
+    return parseTris(bytes.view(), path, [&](size_t done) { bytes.release(done); });
 }
 
 } // namespace gz

@@ -10,12 +10,15 @@
 
 #include <gz/mesh.h>
 
+#include <functional>
 #include <string>
 #include <string_view>
 
 namespace gz {
 
-Mesh parseTris(std::string_view text, const std::string& file);
+// `consumed`, if given, is told now and then how many bytes of `text` have been parsed.
+Mesh parseTris(std::string_view text, const std::string& file,
+               const std::function<void(size_t)>& consumed = {});
 Mesh loadTris(const std::string& path); // a missing or unreadable file is a gz::Error
 
 // Text helpers shared by the triangle-file and scene-script parsers, so both read numbers and
@@ -34,13 +37,15 @@ class FileBytes {
     ~FileBytes();
     FileBytes(const FileBytes&) = delete;
     FileBytes& operator=(const FileBytes&) = delete;
+    // Tells the kernel the first `bytes` are no longer needed (a mapping's pages are dropped).
+    void release(size_t bytes);
     std::string_view view() const {
         return map_ ? std::string_view(static_cast<const char*>(map_), size_) : data_;
     }
 
   private:
     void* map_ = nullptr;
-    size_t size_ = 0;
+    size_t size_ = 0, released_ = 0;
     std::string data_;
 };
 

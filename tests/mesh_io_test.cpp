@@ -1,0 +1,2 @@
+// Mesh import (assimp) and image files (OpenImageIO).
+#include <gtest/gtest.h>
