@@ -101,10 +101,17 @@ inline void lightPhong(const ShadeParams& sp, typename L::F nx, typename L::F ny
                        typename L::F& g, typename L::F& b) {
     using F = typename L::F;
     const F kA(sp.kA), s(sp.s), powOfZero(sp.s == 0.f ? 1.f : 0.f), zero(0.f);
-    F outR = r * kA, outG = g * kA, outB = b * kA;
+    // kA*c + 0: the sum starts at +0 rather than -0, so a light that adds +0 to every lane can
+    // be skipped without changing a bit (below).
+    F outR = L::madd(r, kA, zero), outG = L::madd(g, kA, zero), outB = L::madd(b, kA, zero);
     for (int i = 0; i < sp.lightCount; ++i) {
         const LightK& l = sp.lights[i];
         F ndl = dot3<L>(nx, ny, nz, F(l.lx), F(l.ly), F(l.lz));
+        // Facing away in every lane: this light adds exactly +0 (diffuse max(N.L,0) = +0, no
+        // highlight), so skip it. Stamps are coherent, so this is the common case on the dark
+        // side of an object; the scalar twin skips per fragment, with the same result.
+        const auto lit = ndl > zero;
+        if (!L::any(lit)) continue;
         F diffuse = L::max(ndl, zero);
         // R = 2(N.L)N - L
         F twoNdl = ndl + ndl;
@@ -117,9 +124,12 @@ inline void lightPhong(const ShadeParams& sp, typename L::F nx, typename L::F ny
         } else {
             rdv = rz;
         }
-        // No highlight on the side facing away from the light.
-        F specular =
-            L::select(ndl > zero, powNonNegative<L>(L::max(rdv, zero), s, powOfZero), zero);
+        // No highlight on the side facing away from the light. Where no lit lane sees the
+        // mirror direction (R.V <= 0), x^s is 0^s for all of them: skip the pow.
+        const F x = L::max(rdv, zero);
+        F specular = L::any(lit & (rdv > zero))
+                         ? L::select(lit, powNonNegative<L>(x, s, powOfZero), zero)
+                         : L::select(lit, powOfZero, zero);
         // Both terms are products of non-negative lanes and the light's kD*I, kS*I: when those
         // are >= 0 (every real light), only the upper clamp can act.
         if (l.kdR >= 0.f && l.kdG >= 0.f && l.kdB >= 0.f && l.ksR >= 0.f && l.ksG >= 0.f &&
