@@ -37,14 +37,17 @@ lines = [
     "| lights | scalar twin | 8 lanes | ratio | derived bound | 8 lanes / bound |",
     "|---|---|---|---|---|---|",
 ]
-for lights in (1, 3, 8):
-    s = median(f"shade/scalar_persp/{lights}")
-    w = median(f"shade/simd_persp/{lights}")
-    if not s or not w:
-        continue
-    fs, fw = s["fragments/s"], w["fragments/s"]
-    lines.append(f"| {lights} | {fs / 1e6:.1f} M frag/s | {fw / 1e6:.1f} M frag/s | {fw / fs:.2f}x | "
-                 f"{bound(lights) / 1e6:.0f} M frag/s | {100 * fw / bound(lights):.0f}% |")
+for data in ("persp", "sphere"):
+    for lights in (1, 3, 8):
+        s = median(f"shade/scalar_{data}/{lights}")
+        w = median(f"shade/simd_{data}/{lights}")
+        if not s or not w:
+            continue
+        fs, fw = s["fragments/s"], w["fragments/s"]
+        label = f"{lights} ({'random normals' if data == 'persp' else 'sphere: coherent stamps'})"
+        lines.append(f"| {label} | {fs / 1e6:.1f} M frag/s | {fw / 1e6:.1f} M frag/s | "
+                     f"{fw / fs:.2f}x | {bound(lights) / 1e6:.0f} M frag/s | "
+                     f"{100 * fw / bound(lights):.0f}% |")
 
 lines += ["", "## Vertex stage (64k vertices)", "", "| variant | scalar twin | 8 lanes | ratio |",
           "|---|---|---|---|"]

@@ -3,13 +3,17 @@
 
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 #include <vector>
 
 namespace {
 
-void shade(benchmark::State& state, gz::Backend backend, gz::Projection projection) {
+// Random fragments: every lane's normal independent (the worst case: no step can skip a light).
+// Sphere fragments: the front of a unit sphere 5 units away, in scan order, so neighbouring
+// lanes have neighbouring normals as in a rendered stamp.
+void shade(benchmark::State& state, gz::Backend backend, gz::Projection projection, bool sphere) {
     const int lights = int(state.range(0));
     constexpr size_t n = 1024; // 1024 fragments * 12 arrays * 4 B = 48 KiB: L1/L2 resident
     std::mt19937 rng(7);
@@ -18,9 +22,16 @@ void shade(benchmark::State& state, gz::Backend backend, gz::Projection projecti
     for (auto& v : in) v.resize(n);
     for (auto& v : out) v.resize(n);
     for (size_t i = 0; i < n; ++i) {
-        for (int k = 0; k < 3; ++k) in[k][i] = u(rng);
+        if (sphere) { // a 32x32 grid over the disc's bounding square, inside points only
+            const float x = (float(i % 32) + 0.5f) / 16 - 1, y = (float(i / 32) + 0.5f) / 16 - 1;
+            const float z = std::sqrt(std::max(0.f, 1 - x * x - y * y));
+            in[0][i] = x, in[1][i] = y, in[2][i] = z;
+            in[6][i] = x, in[7][i] = y, in[8][i] = z - 5.f;
+        } else {
+            for (int k = 0; k < 3; ++k) in[k][i] = u(rng);
+            in[6][i] = u(rng), in[7][i] = u(rng), in[8][i] = -5.f + u(rng);
+        }
         for (int k = 3; k < 6; ++k) in[k][i] = c(rng);
-        in[6][i] = u(rng), in[7][i] = u(rng), in[8][i] = -5.f + u(rng);
     }
     std::vector<gz::Light> ls;
     for (int i = 0; i < lights; ++i)
@@ -39,13 +50,11 @@ void shade(benchmark::State& state, gz::Backend backend, gz::Projection projecti
 
 } // namespace
 
-BENCHMARK_CAPTURE(shade, scalar_persp, gz::Backend::Scalar, gz::Projection::Perspective)
-    ->Arg(1)
-    ->Arg(3)
-    ->Arg(8);
-BENCHMARK_CAPTURE(shade, simd_persp, gz::Backend::Simd, gz::Projection::Perspective)
-    ->Arg(1)
-    ->Arg(3)
-    ->Arg(8);
-BENCHMARK_CAPTURE(shade, scalar_ortho, gz::Backend::Scalar, gz::Projection::Orthographic)->Arg(3);
-BENCHMARK_CAPTURE(shade, simd_ortho, gz::Backend::Simd, gz::Projection::Orthographic)->Arg(3);
+// clang-format off
+BENCHMARK_CAPTURE(shade, scalar_persp, gz::Backend::Scalar, gz::Projection::Perspective, false)->Arg(1)->Arg(3)->Arg(8);
+BENCHMARK_CAPTURE(shade, simd_persp, gz::Backend::Simd, gz::Projection::Perspective, false)->Arg(1)->Arg(3)->Arg(8);
+BENCHMARK_CAPTURE(shade, scalar_ortho, gz::Backend::Scalar, gz::Projection::Orthographic, false)->Arg(3);
+BENCHMARK_CAPTURE(shade, simd_ortho, gz::Backend::Simd, gz::Projection::Orthographic, false)->Arg(3);
+BENCHMARK_CAPTURE(shade, scalar_sphere, gz::Backend::Scalar, gz::Projection::Perspective, true)->Arg(1)->Arg(3)->Arg(8);
+BENCHMARK_CAPTURE(shade, simd_sphere, gz::Backend::Simd, gz::Projection::Perspective, true)->Arg(1)->Arg(3)->Arg(8);
+// clang-format on
