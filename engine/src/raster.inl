@@ -55,10 +55,11 @@ uint64_t drawTriangle(const TriSetup& t, const DrawStateK& ds, const TileJob& ti
         e0[e] = allIn ? 0 : int32_t(base);
     }
     // Per-lane offsets of each edge inside a stamp.
-    alignas(32) int32_t laneOffset[kRasterEdges][limits::kStampSize];
+    I laneOffset[kRasterEdges][steps];
     for (int e = 0; e < kRasterEdges; ++e)
-        for (int k = 0; k < limits::kStampSize; ++k)
-            laneOffset[e][k] = a[e] * kStampLaneX[k] + b[e] * kStampLaneY[k];
+        for (int step = 0; step < steps; ++step)
+            laneOffset[e][step] = I(a[e]) * L::loadI(&kStampLaneX[step * W]) +
+                                  I(b[e]) * L::loadI(&kStampLaneY[step * W]);
 
     const F refX(t.refX), refY(t.refY);
     uint64_t written = 0;
@@ -73,9 +74,9 @@ uint64_t drawTriangle(const TriSetup& t, const DrawStateK& ds, const TileJob& ti
             StampData& st = row[(sx - tile.x0) / limits::kStampW];
             for (int step = 0; step < steps; ++step) {
                 const int lane = step * W;
-                I edge = I(value[0]) + L::loadI(&laneOffset[0][lane]);
+                I edge = I(value[0]) + laneOffset[0][step];
                 for (int e = 1; e < kRasterEdges; ++e)
-                    edge = edge | (I(value[e]) + L::loadI(&laneOffset[e][lane]));
+                    edge = edge | (I(value[e]) + laneOffset[e][step]);
                 auto mask = L::nonNegative(edge);
                 if (!L::any(mask)) continue;
 
