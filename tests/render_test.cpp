@@ -182,3 +182,53 @@ TEST(Draws, ManyDrawsPastThePendingLimitKeepSubmissionOrder) {
 }
 
 } // namespace
+
+namespace {
+
+// A quad in NDC [x0,x1]x[y0,y1] at depth z (identity matrices, orthographic), one color.
+gz::Mesh quad(float x0, float y0, float x1, float y1, float z, float r, float g, float b) {
+    gz::Mesh m;
+    const float xs[6] = {x0, x1, x1, x0, x1, x0}, ys[6] = {y0, y0, y1, y0, y1, y1};
+    for (int i = 0; i < 6; ++i) m.addVertex(xs[i], ys[i], z, 0, 0, 1, r, g, b, 1);
+    return m;
+}
+
+} // namespace
+
+// Clears are lazy per tile: partial clears must still act on every tile, touched or not.
+TEST(Clears, PartialClearsActOnEveryTileDrawnOrNot) {
+    for (const gz::Options& o : gztest::allBackends()) {
+        gz::Gz gz(o);
+        gz.initFrameSize(200, 150); // 4x3 tiles
+        gz.enable(gz::GZ_DEPTH_TEST);
+        gz.clearColor({0.1f, 0.2f, 0.3f, 1});
+        gz.clear();
+        // A: the left half, near (API depth = -z_ndc = 0.5).
+        gz.drawMesh(quad(-1, -1, 0, 1, -0.5f, 1, 0, 0));
+        gz.clear(gz::GZ_DEPTH_BUFFER); // depth only: A's color stays, its depth goes
+        // B: the whole frame, farther than A was (depth -0.5): it passes everywhere now.
+        gz.drawMesh(quad(-1, -1, 1, 0, 0.5f, 0, 1, 0)); // bottom half only
+        const gz::Image img = gz.toImage();
+        const std::vector<float> depth = gz.depthImage();
+        auto at = [&](int x, int y) { return img.pixel(x, y); };
+        // Top-left: A's red (color kept through the depth-only clear).
+        EXPECT_EQ(at(10, 10)[0], 1.f) << gztest::describe(o);
+        // Top-right: the clear color (never drawn), depth the clear depth -1.
+        EXPECT_EQ(at(190, 10)[2], 0.3f);
+        EXPECT_EQ(depth[10 * 200 + 190], -1.f);
+        // Top-left depth: cleared to -1 after A.
+        EXPECT_EQ(depth[10 * 200 + 10], -1.f);
+        // Bottom: B's green over A and over the clear color.
+        EXPECT_EQ(at(10, 140)[1], 1.f);
+        EXPECT_EQ(at(190, 140)[1], 1.f);
+        EXPECT_EQ(depth[140 * 200 + 190], -0.5f);
+
+        // A color-only clear keeps the depth: C at B's depth (not strictly nearer) is rejected.
+        gz.clearColor({0, 0, 0, 1});
+        gz.clear(gz::GZ_COLOR_BUFFER);
+        gz.drawMesh(quad(-1, -1, 1, 1, 0.5f, 0, 0, 1));
+        const gz::Image img2 = gz.toImage();
+        EXPECT_EQ(img2.pixel(10, 140)[2], 0.f) << "bottom: C is not nearer than B's depth";
+        EXPECT_EQ(img2.pixel(10, 10)[2], 1.f) << "top: depth -1 there, C lands";
+    }
+}

@@ -23,7 +23,6 @@ void Frame::resize(int width, int height) {
     states_.clear();
     lights_.clear();
     for (auto& b : bins_) b.clear();
-    pendingClear_ = {};
     if (width == width_ && height == height_) return; // keep the buffers (the caller clears)
     width_ = width;
     height_ = height;
@@ -31,6 +30,7 @@ void Frame::resize(int width, int height) {
     tilesY_ = (height + kTileSize - 1) / kTileSize;
     stamps_.assign(size_t(tilesX_) * tilesY_ * kStampsPerTile, StampData{});
     bins_.assign(size_t(tilesX_) * tilesY_, {});
+    lazy_.assign(bins_.size(), 0);
 }
 
 uint32_t Frame::addState(const DrawStateK& state, const std::vector<LightK>& lights) {
@@ -52,18 +52,17 @@ void Frame::bin(size_t first) {
 }
 
 uint64_t Frame::render(const Kernels& kernels, tbb::task_arena& arena) {
-    const bool clearing = pendingClear_.color || pendingClear_.depth;
     std::atomic<uint64_t> written{0};
-    if (!tris_.empty() || clearing) {
+    if (!tris_.empty()) {
         arena.execute([&] {
             tbb::parallel_for(tbb::blocked_range<size_t>(0, bins_.size(), 1),
                               [&](const tbb::blocked_range<size_t>& range) {
                                   simd::FlushDenormals ftz;
                                   uint64_t local = 0;
                                   for (size_t tile = range.begin(); tile != range.end(); ++tile) {
-                                      if (clearing) clearTile(tile);
                                       const auto& ids = bins_[tile];
                                       if (ids.empty()) continue;
+                                      materialize(tile);
                                       TileJob job{stamps_.data() + tile * kStampsPerTile,
                                                   int(tile % tilesX_) * kTileSize,
                                                   int(tile / tilesX_) * kTileSize,
@@ -83,63 +82,54 @@ uint64_t Frame::render(const Kernels& kernels, tbb::task_arena& arena) {
     tris_.clear();
     states_.clear();
     lights_.clear();
-    pendingClear_ = {};
     return written;
 }
 
 void Frame::clear(bool color, bool depth, const float rgba[4], float depthValue) {
-    // render() has run, so a clear still pending has no triangles after it: merge the two.
-    if (color) {
-        pendingClear_.color = true;
-        std::copy(rgba, rgba + 4, pendingClear_.rgba);
-    }
-    if (depth) {
-        pendingClear_.depth = true;
-        pendingClear_.depth_ = depthValue;
-    }
+    const uint8_t planes = (color ? kLazyColor : 0) | (depth ? kLazyDepth : 0);
+    if (color) std::copy(rgba, rgba + 4, clearRgba_);
+    if (depth) clearDepth_ = depthValue;
+    for (uint8_t& l : lazy_) l |= planes;
 }
 
-void Frame::clearTile(size_t tile) {
-    const PendingClear& c = pendingClear_;
+void Frame::materialize(size_t tile) {
+    if (!lazy_[tile]) return;
+    const bool color = lazy(tile, kLazyColor), depth = lazy(tile, kLazyDepth);
     StampData* first = stamps_.data() + tile * kStampsPerTile;
     for (StampData* s = first; s != first + kStampsPerTile; ++s) {
-        if (c.depth) std::fill(std::begin(s->d), std::end(s->d), c.depth_);
-        if (c.color) {
-            std::fill(std::begin(s->r), std::end(s->r), c.rgba[0]);
-            std::fill(std::begin(s->g), std::end(s->g), c.rgba[1]);
-            std::fill(std::begin(s->b), std::end(s->b), c.rgba[2]);
-            std::fill(std::begin(s->a), std::end(s->a), c.rgba[3]);
+        if (depth) std::fill(std::begin(s->d), std::end(s->d), clearDepth_);
+        if (color) {
+            std::fill(std::begin(s->r), std::end(s->r), clearRgba_[0]);
+            std::fill(std::begin(s->g), std::end(s->g), clearRgba_[1]);
+            std::fill(std::begin(s->b), std::end(s->b), clearRgba_[2]);
+            std::fill(std::begin(s->a), std::end(s->a), clearRgba_[3]);
         }
     }
+    lazy_[tile] = 0;
 }
 
-void Frame::applyPendingClear() {
-    if (!pendingClear_.color && !pendingClear_.depth) return;
-    for (size_t tile = 0; tile < bins_.size(); ++tile) clearTile(tile);
-    pendingClear_ = {};
-}
-
-// The stamp holding pixel (x, y) and the pixel's lane in it (simd/lanes.h kStampLaneX/Y).
-const StampData& Frame::stampAt(int x, int y, int& lane) const {
-    const size_t tile = size_t(y >> kTileOrder) * tilesX_ + (x >> kTileOrder);
+// The stamp holding pixel (x, y), the pixel's lane in it (simd/lanes.h kStampLaneX/Y) and the
+// tile.
+const StampData& Frame::stampAt(int x, int y, int& lane, size_t& tile) const {
+    tile = size_t(y >> kTileOrder) * tilesX_ + (x >> kTileOrder);
     const int lx = x & (kTileSize - 1), ly = y & (kTileSize - 1);
     const int sx = lx % kStampW, sy = ly % kStampH;
     lane = (sx >> 1) * 4 + sy * 2 + (sx & 1);
     return stamps_[tile * kStampsPerTile + size_t(ly / kStampH) * kStampsPerTileRow + lx / kStampW];
 }
 
-StampData& Frame::stampAt(int x, int y, int& lane) {
-    return const_cast<StampData&>(std::as_const(*this).stampAt(x, y, lane));
-}
-
-Image Frame::resolve() {
-    applyPendingClear();
+Image Frame::resolve() const {
     Image img(width_, height_);
     for (int y = 0; y < height_; ++y)
         for (int x = 0; x < width_; ++x) {
             int lane;
-            const StampData& s = stampAt(x, y, lane);
+            size_t tile;
+            const StampData& s = stampAt(x, y, lane, tile);
             float* p = img.pixel(x, y);
+            if (lazy(tile, kLazyColor)) {
+                std::copy(clearRgba_, clearRgba_ + 4, p);
+                continue;
+            }
             p[0] = s.r[lane];
             p[1] = s.g[lane];
             p[2] = s.b[lane];
@@ -148,13 +138,14 @@ Image Frame::resolve() {
     return img;
 }
 
-std::vector<float> Frame::resolveDepth() {
-    applyPendingClear();
+std::vector<float> Frame::resolveDepth() const {
     std::vector<float> d(size_t(width_) * height_);
     for (int y = 0; y < height_; ++y)
         for (int x = 0; x < width_; ++x) {
             int lane;
-            d[size_t(y) * width_ + x] = stampAt(x, y, lane).d[lane];
+            size_t tile;
+            const StampData& s = stampAt(x, y, lane, tile);
+            d[size_t(y) * width_ + x] = lazy(tile, kLazyDepth) ? clearDepth_ : s.d[lane];
         }
     return d;
 }

@@ -34,23 +34,19 @@ class Frame {
     // Renders every pending triangle; returns the fragments written.
     uint64_t render(const Kernels& kernels, tbb::task_arena& arena);
 
-    // Fills the chosen planes (call after render()). The fill is deferred to the next render,
-    // which does it tile by tile in parallel, right before the tile's triangles.
+    // Fills the chosen planes (call after render()). Lazily: a tile's planes hold the clear
+    // values without being written until a triangle lands in the tile (the fill then runs in
+    // the parallel render pass, right before the tile's triangles); tiles no triangle touches
+    // are never written, and resolve reads the clear values for them.
     void clear(bool color, bool depth, const float rgba[4], float depthValue);
-    Image resolve();
-    std::vector<float> resolveDepth();
+    Image resolve() const;
+    std::vector<float> resolveDepth() const;
 
   private:
-    struct PendingClear {
-        bool color = false, depth = false;
-        float rgba[4] = {0, 0, 0, 0};
-        float depth_ = 0;
-    };
-    void clearTile(size_t tile);
-    void applyPendingClear(); // at once, on this thread (for resolving without a render)
-
-    StampData& stampAt(int x, int y, int& lane);
-    const StampData& stampAt(int x, int y, int& lane) const;
+    enum LazyPlane : uint8_t { kLazyColor = 1, kLazyDepth = 2 };
+    void materialize(size_t tile); // writes the tile's lazy planes
+    bool lazy(size_t tile, LazyPlane plane) const { return (lazy_[tile] & plane) != 0; }
+    const StampData& stampAt(int x, int y, int& lane, size_t& tile) const;
 
     int width_ = 0, height_ = 0, tilesX_ = 0, tilesY_ = 0;
     std::vector<StampData> stamps_;           // tile-major, then stamp rows
@@ -58,7 +54,8 @@ class Frame {
     std::vector<TriSetup> tris_;
     std::vector<DrawStateK> states_;
     std::deque<std::vector<LightK>> lights_; // stable storage behind states_[i].shade.lights
-    PendingClear pendingClear_;
+    std::vector<uint8_t> lazy_; // per tile: LazyPlane bits of planes that hold the clear values
+    float clearRgba_[4] = {0, 0, 0, 0}, clearDepth_ = 0;
 };
 
 } // namespace gz
