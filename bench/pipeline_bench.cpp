@@ -68,6 +68,9 @@ void setupRaster(benchmark::State& state, gz::Backend backend) {
     gz.initFrameSize(W, H);
     gz.orthographic(0, W, 0, H, -1, 1);
     gz.enable(gz::GZ_DEPTH_TEST);
+    gz.drawMesh(mesh); // warm-up: the buffers grow to size outside the timed loop
+    gz.finish();
+    gz.resetStats();
     for (auto _ : state) {
         gz.clear(gz::GZ_DEPTH_BUFFER);
         gz.drawMesh(mesh);
