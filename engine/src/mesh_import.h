@@ -23,8 +23,9 @@ bool isSeedFormat(const std::string& path);
 // else defaultColor (for the seed format, whose vertices always carry a color, it is unused).
 // Materials assimp makes up for files without any (for glTF the last one, which assimp always
 // appends; elsewhere those named "" or "DefaultMaterial") count as no material. Smooth normals
-// are the normalized sum of the unit normals of the triangles around each position. Every failure (unreadable file, importer error, no triangles, out-of-range
-// indices, non-finite positions or colors) is a gz::Error naming the file, on one line.
+// are the normalized sum of the unit normals of the triangles around each position. Every
+// failure (unreadable file, importer error, no triangles, out-of-range indices, non-finite
+// positions or colors, counts the file cannot hold) is a gz::Error naming the file, one line.
 Mesh loadMesh(const std::string& path, const glm::vec4& defaultColor);
 
 } // namespace gz::io
