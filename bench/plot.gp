@@ -1,5 +1,5 @@
 # Frame times, Gz against llvmpipe, one thread and all threads (bench/run.sh sets data, out).
-set terminal pngcairo size 900,480 font "sans,10"
+set terminal pngcairo size 900,480 font "sans,10" noenhanced
 set output out
 set title "1920x1080 frames: median ms (lower is better)"
 set style data histograms
