@@ -1,0 +1,82 @@
+// fuzz_mesh.cpp — mesh import (gz::io::loadMesh, through assimp or the seed's reader) on
+// arbitrary bytes. loadMesh reads files, so each input is written to a file on tmpfs; its first
+// byte picks the file's extension (assimp chooses its importer by extension, then by content)
+// and the rest is the file. A mesh that loads is validated and rendered on every backend (see
+// fuzz_common.h for what counts as a bug).
+//
+// Assimp is the system library, built without sanitizers: memory errors inside it show up only
+// when they crash or pass through an intercepted call (memcpy, free, ...).
+#include "fuzz_common.h"
+
+#include "mesh_import.h"
+
+#include <cstddef>
+#include <cstdint>
+#include <filesystem>
+#include <fstream>
+
+#include <unistd.h>
+
+namespace {
+
+constexpr const char* kExtensions[] = {".obj",  ".ply", ".stl", ".off",
+                                       ".gltf", ".glb", ".dae", ".tris"};
+constexpr size_t kExtensionCount = sizeof kExtensions / sizeof kExtensions[0];
+
+// A folder of this process's own on tmpfs (or the temp folder), removed at exit.
+const std::filesystem::path& scratchDir() {
+    static const std::filesystem::path dir = [] {
+        std::filesystem::path base = "/dev/shm";
+        if (!std::filesystem::is_directory(base)) base = std::filesystem::temp_directory_path();
+        std::string name = (base / "gz-fuzz-mesh-XXXXXX").string();
+        if (!mkdtemp(name.data()))
+            gzfuzz::bug("cannot create a scratch folder in " + base.string());
+        return std::filesystem::path(name);
+    }();
+    return dir;
+}
+
+void removeScratchDir() {
+    std::error_code ignored;
+    std::filesystem::remove_all(scratchDir(), ignored);
+}
+
+} // namespace
+
+extern "C" int LLVMFuzzerInitialize(int*, char***) {
+    scratchDir();
+    std::atexit(removeScratchDir);
+    return 0;
+}
+
+extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
+    if (size == 0) return 0;
+    const std::string path =
+        (scratchDir() / (std::string("input") + kExtensions[data[0] % kExtensionCount])).string();
+    {
+        std::ofstream file(path, std::ios::binary | std::ios::trunc);
+        file.write(reinterpret_cast<const char*>(data + 1), std::streamsize(size - 1));
+        if (!file) gzfuzz::bug("cannot write " + path);
+    }
+    gz::Mesh mesh;
+    try {
+        mesh = gz::io::loadMesh(path, {0.8f, 0.7f, 0.6f, 1.f});
+    } catch (const gz::Error& e) {
+        gzfuzz::checkMessage(e, path + ":", gzfuzz::Text::OneLine);
+        gzfuzz::note(e.what());
+        std::filesystem::remove(path);
+        return 0;
+    }
+    std::filesystem::remove(path);
+    try {
+        mesh.validate();
+    } catch (const gz::Error& e) {
+        gzfuzz::bug(std::string("loaded mesh fails validate(): ") + e.what());
+    }
+    gzfuzz::note("loaded " + std::to_string(mesh.vertexCount()) + " vertices, " +
+                 std::to_string(mesh.triangleCount()) + " triangles");
+    const std::string error = gzfuzz::checkBackendsAgree(
+        [&](gz::Gz& gz, gzfuzz::Outcome& out) { gzfuzz::renderMesh(gz, mesh, out); });
+    if (!error.empty()) gzfuzz::bug("rendering a valid mesh failed: " + error);
+    return 0;
+}
