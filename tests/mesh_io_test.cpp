@@ -1072,6 +1072,19 @@ TEST(MeshHostile, TruncatedHeadersAndText) {
     for (const auto& e : fs::directory_iterator(dir.path())) expectRejected(e.path());
 }
 
+TEST(MeshHostile, PlyAsAssimpDetectsIt) {
+    // assimp takes any file whose first three bytes are "ply" (any case) as PLY, under any
+    // extension, and reads a header without end_header, or with a count it cannot parse,
+    // forever (found by fuzz_mesh): each must be a quick gz::Error.
+    TempDir dir;
+    writeBytes(dir / "suffixed_magic.ply", "plyi\nformat ascii 1.0\nelement vertex 3\n");
+    writeBytes(dir / "upper_case.ply", "PLY\nformat ascii 1.0\n");
+    writeBytes(dir / "bad_count.ply",
+               "ply\nformat ascii 1.0\nelement vertex x3\nproperty float x\nend_header\n1\n");
+    writeBytes(dir / "ply_inside.gltf", "ply\nformat ascii 1.0\n");
+    for (const auto& e : fs::directory_iterator(dir.path())) expectRejected(e.path());
+}
+
 TEST(MeshHostile, AbsurdCounts) {
     // Headers claiming billions of elements over a body of a few bytes: rejected without trying
     // to allocate for the claim.

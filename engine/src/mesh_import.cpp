@@ -231,8 +231,7 @@ void checkPly(const std::string& path, std::istream& file, uint64_t size) {
         std::string word;
         words >> word;
         if (first) {
-            if (word != "ply") return; // not a PLY header: assimp decides
-            first = false;
+            first = false; // the caller saw assimp's PLY magic: "ply", any case, any suffix
             continue;
         }
         if (word == "end_header") break;
@@ -244,7 +243,9 @@ void checkPly(const std::string& path, std::istream& file, uint64_t size) {
             Element e;
             std::string count;
             words >> e.name >> count;
-            if (!parseCount(count, e.count)) return; // assimp decides
+            if (!parseCount(count, e.count)) // assimp's reader would read on forever
+                throw Error(path + ": expected an element count in the PLY header, found '" +
+                            count.substr(0, 20) + "'");
             elements.push_back(e);
         } else if (word == "property" && !elements.empty()) {
             std::string type;
@@ -325,14 +326,26 @@ void checkCollada(const std::string& path, std::istream& in, uint64_t size) {
     }
 }
 
+// assimp takes a file as PLY when its first three bytes are "ply" in any case, whatever the
+// extension (a reader that declines a file hands it on to one chosen by content).
+bool looksLikePly(std::istream& in) {
+    char magic[3] = {};
+    in.read(magic, 3);
+    const bool ply = in.gcount() == 3 && std::tolower(magic[0]) == 'p' &&
+                     std::tolower(magic[1]) == 'l' && std::tolower(magic[2]) == 'y';
+    in.clear();
+    in.seekg(0);
+    return ply;
+}
+
 void checkBeforeAssimp(const std::string& path) {
     const std::string ext = lowerExtension(path);
-    if (ext != ".ply" && ext != ".off" && ext != ".dae") return;
     std::ifstream in(path, std::ios::binary);
     std::error_code ec;
     const uint64_t size = std::filesystem::file_size(path, ec);
     if (!in || ec) return; // assimp reports it
-    if (ext == ".ply") checkPly(path, in, size);
+    // (Not for .stl: a binary STL's 80-byte header is free text, and assimp reads it as STL.)
+    if (ext != ".stl" && looksLikePly(in)) return checkPly(path, in, size);
     if (ext == ".off") checkOff(path, in, size);
     if (ext == ".dae") checkCollada(path, in, size);
 }
