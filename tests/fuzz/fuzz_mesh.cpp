@@ -23,11 +23,14 @@ constexpr const char* kExtensions[] = {".obj",  ".ply", ".stl", ".off",
                                        ".gltf", ".glb", ".dae", ".tris"};
 constexpr size_t kExtensionCount = sizeof kExtensions / sizeof kExtensions[0];
 
-// A folder of this process's own on tmpfs (or the temp folder), removed at exit.
+// A folder of this process's own in $TMPDIR, else on tmpfs, else in the temp folder; removed at
+// a normal exit (a crash or a kill leaves it behind: run.sh points TMPDIR into its scratch
+// folder, which it removes).
 const std::filesystem::path& scratchDir() {
     static const std::filesystem::path dir = [] {
         std::filesystem::path base = "/dev/shm";
-        if (!std::filesystem::is_directory(base)) base = std::filesystem::temp_directory_path();
+        if (std::getenv("TMPDIR") || !std::filesystem::is_directory(base))
+            base = std::filesystem::temp_directory_path();
         std::string name = (base / "gz-fuzz-mesh-XXXXXX").string();
         if (!mkdtemp(name.data()))
             gzfuzz::bug("cannot create a scratch folder in " + base.string());

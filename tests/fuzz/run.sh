@@ -4,9 +4,10 @@
 # its seed corpus, so the repository is never written to. TARGETs: tris script mesh (default:
 # all three, one after the other).
 #
-# Exits 1 if a fuzzer finds a crash, a hang (10 s), an out-of-memory (2 GB), a sanitizer report
-# or a broken promise (see fuzz_common.h) in Gz; each reproducer is kept under
-# build-fuzz/artifacts/ and printed with the command that replays it.
+# First every committed seed is replayed: one that fails (a fixed bug back) fails the run,
+# whoever is to blame. Then the run exits 1 if a fuzzer finds a crash, a hang (10 s), an
+# out-of-memory (2 GB), a sanitizer report or a broken promise (see fuzz_common.h) in Gz; each
+# reproducer is kept under build-fuzz/artifacts/ and printed with the command that replays it.
 #
 # Findings inside assimp (the system library, which Gz cannot fix) are printed as warnings and
 # do not fail the run unless GZ_FUZZ_STRICT=1: a finding is assimp's when the innermost frame of
@@ -44,8 +45,14 @@ export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}
 limits=(-timeout=10 -rss_limit_mb=2048)
 artifacts=$build/artifacts
 mkdir -p "$artifacts" "$build/logs"
-scratch=$(mktemp -d "${TMPDIR:-/tmp}/gz-fuzz.XXXXXX")
+# Scratch: corpus copies, the fuzzers' working folders and their TMPDIR (fuzz_mesh writes each
+# input to a file there), on tmpfs when there is one.
+base=${TMPDIR:-/tmp}
+[ -d /dev/shm ] && [ -w /dev/shm ] && base=/dev/shm
+scratch=$(mktemp -d "$base/gz-fuzz.XXXXXX")
 trap 'rm -rf "$scratch"' EXIT
+mkdir -p "$scratch/tmp"
+export TMPDIR=$scratch/tmp
 
 # Who a reproducer's report blames: "gz", "assimp", or "none" when it no longer fails.
 blame() {
@@ -76,9 +83,10 @@ addAssimpModels() {
 failed=0
 for t in "${targets[@]}"; do
     bin=$build/bin/fuzz_$t
-    corpus=$scratch/$t
-    mkdir -p "$corpus" "$scratch/work-$t"
-    cp -r "$here/corpus/$t/." "$corpus/"
+    seeds=$scratch/seeds-$t corpus=$scratch/corpus-$t
+    mkdir -p "$scratch/work-$t"
+    cp -r "$here/corpus/$t" "$seeds"
+    cp -r "$seeds" "$corpus"
     [ "$t" = mesh ] && addAssimpModels "$corpus"
     args=("$corpus" -max_total_time="$seconds" "${limits[@]}" -print_final_stats=1
         -artifact_prefix="$artifacts/$t-")
@@ -91,6 +99,15 @@ for t in "${targets[@]}"; do
         asan+=:detect_leaks=0
     fi
     log=$build/logs/$t.log
+    # The committed seeds must all pass, whoever a failure would blame: fixed bugs stay fixed.
+    if ! (cd "$scratch/work-$t" && ASAN_OPTIONS=$asan "$bin" "${limits[@]}" "$seeds"/*) \
+        >"$log" 2>&1; then
+        failed=1
+        seed=$(grep '^Running: ' "$log" | tail -n 1 | sed "s|^Running: $seeds/||")
+        echo "fuzz: $t FAILED on corpus/$t/$seed; last lines of $log:" >&2
+        grep -v '^#' "$log" | tail -n 40 >&2
+        continue
+    fi
     echo "fuzz: $t for $seconds s (log: $log)"
     before=$(ls "$artifacts" | grep "^$t-" || true)
     # Fork mode writes its jobs' logs to the working folder: keep them out of the repository.
