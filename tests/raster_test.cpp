@@ -10,6 +10,8 @@
 
 #include <gtest/gtest.h>
 
+#include "variants.h"
+
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -34,28 +36,10 @@ namespace {
 
 // --- Variants: every backend at every ISA level ------------------------------------------------
 
-struct Variant {
-    Backend backend;
-    Isa isa;
-};
-
-void PrintTo(const Variant& v, std::ostream* os) {
-    *os << backendName(v.backend) << "/" << isaName(v.isa);
-}
-
-bool cpuRunsAvx2() {
-    static const bool yes = Gz(Options{Backend::Scalar, Isa::Auto, 1}).isa() == Isa::Avx2;
-    return yes;
-}
-
-std::string variantName(const testing::TestParamInfo<Variant>& info) {
-    return std::string(backendName(info.param.backend)) + "_" + isaName(info.param.isa);
-}
-
-const Variant kVariants[] = {{Backend::Simd, Isa::Avx2},
-                             {Backend::Scalar, Isa::Avx2},
-                             {Backend::Simd, Isa::Baseline},
-                             {Backend::Scalar, Isa::Baseline}};
+using test::cpuRunsAvx2;
+using test::kVariants;
+using test::Variant;
+using test::variantName;
 
 // --- Coverage masks ----------------------------------------------------------------------------
 

@@ -9,6 +9,7 @@
 #define GL_GLEXT_PROTOTYPES // libOSMesa exports every GL entry point: no loader needed
 #include <GL/osmesa.h>
 
+#include "json_string.h"
 #include "mesh_import.h"
 #include "script.h"
 
@@ -768,23 +769,6 @@ void saveInto(const gz::Image& image, const std::filesystem::path& path) {
     image.save(path.string());
 }
 
-std::string jsonString(const std::string& s) {
-    std::string out = "\"";
-    for (const char c : s) {
-        if (c == '"' || c == '\\') {
-            out += '\\';
-            out += c;
-        } else if (static_cast<unsigned char>(c) < 0x20) {
-            char escaped[8];
-            std::snprintf(escaped, sizeof escaped, "\\u%04x", c);
-            out += escaped;
-        } else {
-            out += c;
-        }
-    }
-    return out + "\"";
-}
-
 int run(const Cli& cli) {
     const gz::script::Script script = gz::script::load(cli.script);
     MeshCache meshes;
@@ -849,7 +833,7 @@ int run(const Cli& cli) {
                       l.width, l.height, (unsigned long long)g.report.triangles, cli.repeat,
                       gzRun.threads, lpThreads, g.report.msBest, g.report.msMedian, l.msBest,
                       l.msMedian, speedup, psnrJson);
-        json.push_back("{\"peer\":\"llvmpipe\",\"image\":" + jsonString(names[i]) + fields);
+        json.push_back("{\"peer\":\"llvmpipe\",\"image\":" + gz::jsonString(names[i]) + fields);
 
         if (!cli.outDir.empty()) {
             const std::filesystem::path dir(cli.outDir);

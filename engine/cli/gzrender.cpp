@@ -2,6 +2,7 @@
 //
 // Exit codes: 0 success; 1 bad input or I/O (one line on stderr: "file:line: expected ...");
 // 2 usage error (a message and the usage line on stderr).
+#include "json_string.h"
 #include "mesh_import.h"
 #include "script.h"
 
@@ -140,27 +141,10 @@ Cli parseArgs(int argc, char** argv) {
     return cli;
 }
 
-std::string jsonString(const std::string& s) {
-    std::string out = "\"";
-    for (const char c : s) {
-        if (c == '"' || c == '\\') {
-            out += '\\';
-            out += c;
-        } else if (static_cast<unsigned char>(c) < 0x20) {
-            char escaped[8];
-            std::snprintf(escaped, sizeof escaped, "\\u%04x", c);
-            out += escaped;
-        } else {
-            out += c;
-        }
-    }
-    return out + "\"";
-}
-
 void printStats(const gz::script::SaveReport& r, const char* backend, int threads) {
     std::printf("{\"image\":%s,\"width\":%d,\"height\":%d,\"triangles\":%llu,\"fragments\":%llu,"
                 "\"backend\":\"%s\",\"threads\":%d,\"ms_best\":%.3f,\"ms_median\":%.3f}\n",
-                jsonString(r.image).c_str(), r.width, r.height, (unsigned long long)r.triangles,
+                gz::jsonString(r.image).c_str(), r.width, r.height, (unsigned long long)r.triangles,
                 (unsigned long long)r.fragments, backend, threads, r.msBest, r.msMedian);
     std::fflush(stdout);
 }

@@ -1,0 +1,36 @@
+// variants.h — every backend at every ISA level, for parametrized rendering tests.
+#pragma once
+
+#include <gz/gz.h>
+
+#include <gtest/gtest.h>
+
+#include <ostream>
+#include <string>
+
+namespace gz::test {
+
+struct Variant {
+    Backend backend;
+    Isa isa;
+};
+
+inline void PrintTo(const Variant& v, std::ostream* os) {
+    *os << backendName(v.backend) << "/" << isaName(v.isa);
+}
+
+inline bool cpuRunsAvx2() {
+    static const bool yes = Gz(Options{Backend::Scalar, Isa::Auto, 1}).isa() == Isa::Avx2;
+    return yes;
+}
+
+inline std::string variantName(const testing::TestParamInfo<Variant>& info) {
+    return std::string(backendName(info.param.backend)) + "_" + isaName(info.param.isa);
+}
+
+inline const Variant kVariants[] = {{Backend::Simd, Isa::Avx2},
+                                    {Backend::Scalar, Isa::Avx2},
+                                    {Backend::Simd, Isa::Baseline},
+                                    {Backend::Scalar, Isa::Baseline}};
+
+} // namespace gz::test
