@@ -5,7 +5,7 @@
 // never from running the code under test. Hostile files are loaded in a child process under an
 // address-space cap and a time limit, so a crash, a hang or a huge allocation fails its test
 // instead of the whole binary.
-#include "mesh_import.h"
+#include <gz/mesh_io.h>
 #include "scenes.h"
 
 #include <gz/image.h>

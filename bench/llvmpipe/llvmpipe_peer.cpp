@@ -10,7 +10,7 @@
 #include <GL/osmesa.h>
 
 #include "json_string.h"
-#include "mesh_import.h"
+#include <gz/mesh_io.h>
 #include "script.h"
 
 #include <gz/gz.h>

@@ -3,7 +3,7 @@
 // Exit codes: 0 success; 1 bad input or I/O (one line on stderr: "file:line: expected ...");
 // 2 usage error (a message and the usage line on stderr).
 #include "json_string.h"
-#include "mesh_import.h"
+#include <gz/mesh_io.h>
 #include "script.h"
 
 #include <gz/gz.h>

@@ -1,5 +1,5 @@
 // mesh_import.cpp — mesh files through the seed's reader or assimp (part of Gz::io).
-#include "mesh_import.h"
+#include <gz/mesh_io.h>
 
 #include "tris.h"
 

@@ -8,12 +8,16 @@
 // Exits 1 on the first wrong value, naming it.
 #include <gz/gz.h>
 #include <gz/shade.h>
+#ifdef GZ_CONSUMER_IO
+#include <gz/mesh_io.h>
+#endif
 
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
+#include <fstream>
 #include <initializer_list>
 #include <vector>
 
@@ -187,6 +191,36 @@ void facade(const char* savePath) {
 #endif
 }
 
+#ifdef GZ_CONSUMER_IO
+// Gz::io: a two-triangle OBJ square through gz::io::loadMesh (assimp), drawn with drawMesh.
+void meshImport() {
+    const std::filesystem::path path =
+        std::filesystem::temp_directory_path() / "gz_consumer_square.obj";
+    std::ofstream(path) << "v -1 -1 0\nv 1 -1 0\nv 1 1 0\nv -1 1 0\nf 1 2 3\nf 1 3 4\n";
+    const gz::Mesh mesh = gz::io::loadMesh(path.string(), {0.5f, 0.25f, 1.f, 1.f});
+    std::filesystem::remove(path);
+    check(mesh.vertexCount() == 4 && mesh.triangleCount() == 2, "loadMesh: 4 vertices, 2 faces");
+    check(!mesh.a.empty() && mesh.r[0] == 0.5f && mesh.b[0] == 1.f,
+          "loadMesh: no material, so the default color");
+    check(!mesh.nz.empty() && std::fabs(std::fabs(mesh.nz[0]) - 1.f) < 1e-6f,
+          "loadMesh: generated normals along z");
+    gz::Gz gz;
+    gz.initFrameSize(16, 16);
+    gz.clearColor({0, 0, 0, 1});
+    gz.clear();
+    gz.orthographic(-1, 1, -1, 1, -1, 1);
+    gz.disable(gz::GZ_LIGHTING);
+    gz.drawMesh(mesh);
+    const gz::Image image = gz.toImage();
+    size_t lit = 0;
+    for (int y = 0; y < 16; ++y)
+        for (int x = 0; x < 16; ++x) lit += image.pixel(x, y)[0] == 0.5f;
+    check(lit == 256, "drawMesh: the square covers the whole frame");
+    std::printf("gz_consumer: loadMesh read %zu vertices, %zu triangles; %zu of 256 pixels lit\n",
+                mesh.vertexCount(), mesh.triangleCount(), lit);
+}
+#endif
+
 } // namespace
 
 // gz_consumer_io [PNG]: where to write the test image (default: in the temporary directory).
@@ -194,6 +228,9 @@ int main(int argc, char** argv) {
     try {
         embedding();
         facade(argc > 1 ? argv[1] : nullptr);
+#ifdef GZ_CONSUMER_IO
+        meshImport();
+#endif
     } catch (const std::exception& e) {
         std::fprintf(stderr, "gz_consumer: FAILED: exception: %s\n", e.what());
         return 1;

@@ -8,7 +8,7 @@
 // when they crash or pass through an intercepted call (memcpy, free, ...).
 #include "fuzz_common.h"
 
-#include "mesh_import.h"
+#include <gz/mesh_io.h>
 
 #include <cstddef>
 #include <cstdint>

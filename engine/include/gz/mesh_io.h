@@ -1,4 +1,4 @@
-// mesh_import.h — mesh files into gz::Mesh (part of Gz::io, the only part of Gz that links assimp).
+// gz/mesh_io.h — mesh files into gz::Mesh (part of Gz::io, the only part of Gz that links assimp).
 //
 // Consumes: a path. Produces: an indexed or (seed format) unindexed gz::Mesh in object space.
 #pragma once
