@@ -1,5 +1,5 @@
 # Micro-benchmarks: the shading kernel, the vertex stage, setup + raster by triangle size.
-add_executable(gz_bench shade_bench.cpp pipeline_bench.cpp)
+add_executable(gz_bench shade_bench.cpp pipeline_bench.cpp load_bench.cpp)
 target_include_directories(gz_bench PRIVATE ${PROJECT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/engine/src)
 target_link_libraries(gz_bench PRIVATE gz_engine gz_options benchmark::benchmark
     benchmark::benchmark_main)

@@ -4,9 +4,15 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <bit>
+#include <charconv>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <functional>
+#include <mutex>
+#include <random>
 
 #include <unistd.h>
 
@@ -32,8 +38,21 @@ void expectError(const std::function<void()>& f, const std::string& where,
     }
 }
 
+// Chunk sizes that split even the smallest test file into several chunks (parseTris parses
+// chunks in parallel; every chunk size must give the same result), and the default.
+const size_t kChunkSizes[] = {1, 5, 64, TrisParse{}.chunkBytes};
+
+Mesh parseChunked(const std::string& text, const std::string& file, size_t chunkBytes) {
+    TrisParse how;
+    how.chunkBytes = chunkBytes;
+    return parseTris(text, file, how);
+}
+
 void expectTrisError(const std::string& text, const std::string& where, const std::string& what) {
-    expectError([&] { parseTris(text, "bad.tris"); }, where, what);
+    for (const size_t chunk : kChunkSizes) {
+        SCOPED_TRACE("chunkBytes " + std::to_string(chunk));
+        expectError([&] { parseChunked(text, "bad.tris", chunk); }, where, what);
+    }
 }
 
 // A scratch file that removes itself.
@@ -72,6 +91,75 @@ TEST(Tris, AcceptsCommentsCrLfSignsExponentsAndAnyLayout) {
     EXPECT_EQ(m.y[0], -0.25f);
     EXPECT_EQ(m.z[0], 0.5f);
     EXPECT_EQ(m.x[2], 1.f);
+}
+
+// A file of `triangles` triangles, vertex v holding v + k / 10 in field k, laid out with comments,
+// blank lines, CRLFs and several vertices on some lines, as people write them.
+std::string messyFile(int triangles) {
+    std::string text = "# generated\n" + std::to_string(triangles) + " # count\n";
+    for (int v = 0; v < 3 * triangles; ++v) {
+        for (int k = 0; k < 10; ++k) text += std::to_string(v) + "." + std::to_string(k) + " ";
+        text += v % 7 == 0 ? "# vertex " + std::to_string(v) + "\r\n" : v % 3 == 0 ? "\n\n" : "";
+    }
+    return text;
+}
+
+TEST(Tris, EveryChunkSizeReadsTheSameMesh) {
+    const std::string text = messyFile(40);
+    for (const size_t chunk : kChunkSizes) {
+        SCOPED_TRACE("chunkBytes " + std::to_string(chunk));
+        const Mesh m = parseChunked(text, "messy.tris", chunk);
+        ASSERT_EQ(m.vertexCount(), 120u);
+        m.validate();
+        const std::vector<float>* fields[10] = {&m.x,  &m.y, &m.z, &m.nx, &m.ny,
+                                                &m.nz, &m.r, &m.g, &m.b,  &m.a};
+        for (int v = 0; v < 120; ++v)
+            for (int k = 0; k < 10; ++k)
+                ASSERT_EQ((*fields[k])[v], std::stof(std::to_string(v) + "." + std::to_string(k)))
+                    << "vertex " << v << " field " << k;
+    }
+}
+
+TEST(TrisErrors, LinesAndVerticesAreCountedAcrossChunks) {
+    // Vertex 100's nz ("99.5" is 0-based vertex 99, field 5); its line is counted in the text.
+    std::string text = messyFile(40);
+    const size_t at = text.find(" 99.5 ") + 1;
+    const int line = 1 + int(std::count(text.begin(), text.begin() + long(at), '\n'));
+    text.replace(at, 4, "9x.5");
+    expectTrisError(text, "bad.tris:" + std::to_string(line) + ": ",
+                    "expected a number for nz of vertex 100, found '9x.5'");
+    // Of two bad numbers, the first one in the file is reported, wherever the chunks split.
+    std::string two = text;
+    two.replace(two.find(" 110.1 ") + 1, 5, "inf.1");
+    two.replace(two.find(" 7.2 ") + 1, 3, "nan");
+    const size_t first = two.find(" nan ") + 1;
+    expectTrisError(
+        two,
+        "bad.tris:" + std::to_string(1 + std::count(two.begin(), two.begin() + long(first), '\n')) +
+            ": ",
+        "expected a finite number for z of vertex 8, found 'nan'");
+}
+
+TEST(Tris, ParsedRangesCoverTheFile) {
+    const std::string text = messyFile(10);
+    for (const size_t chunk : kChunkSizes) {
+        std::vector<char> covered(text.size(), 0);
+        std::mutex m;
+        TrisParse how;
+        how.chunkBytes = chunk;
+        how.parsed = [&](size_t begin, size_t end) {
+            std::lock_guard lock(m);
+            ASSERT_LE(begin, end);
+            ASSERT_LE(end, text.size());
+            std::fill(covered.begin() + long(begin), covered.begin() + long(end), 1);
+        };
+        parseTris(text, "ranges.tris", how);
+        // Everything after the count ("# generated\n10") is reported as parsed.
+        const size_t body = text.find("10") + 2;
+        EXPECT_EQ(std::count(covered.begin() + long(body), covered.end(), 1),
+                  long(text.size() - body))
+            << "chunkBytes " << chunk;
+    }
 }
 
 TEST(Tris, ZeroTrianglesIsAnEmptyMesh) {
@@ -195,6 +283,61 @@ TEST(TrisText, ParseNumber) {
     }
     for (const char* bad : {"nan", "inf", "+inf", "1e39", "-3.5e38"}) {
         EXPECT_EQ(text::parseNumber(bad, v), text::NumberStatus::NotFinite) << bad;
+    }
+}
+
+// parseNumber reads common decimals without from_chars; the values must be from_chars' own (the
+// correctly rounded float), bit for bit, including halfway cases and the edges of the range.
+TEST(TrisText, ParseNumberRoundsLikeFromChars) {
+    std::mt19937_64 rng(7);
+    const auto check = [](const std::string& token) {
+        float want = 0;
+        const auto [ptr, ec] = std::from_chars(token.data(), token.data() + token.size(), want);
+        if (ec != std::errc() || ptr != token.data() + token.size() || !std::isfinite(want)) return;
+        float got = 0;
+        ASSERT_EQ(text::parseNumber(token, got), text::NumberStatus::Ok) << token;
+        ASSERT_EQ(std::bit_cast<uint32_t>(got), std::bit_cast<uint32_t>(want)) << token;
+    };
+    // Ties between two floats (2^24 + odd, and scaled down by powers of ten), FLT_MAX/MIN
+    // neighbours, zeros.
+    for (const char* t : {"16777217",
+                          "16777219",
+                          "33554434",
+                          "33554438",
+                          "1.6777217e7",
+                          "0.16777217e8",
+                          "167772170e-1",
+                          "3.4028235e38",
+                          "3.4028236e38",
+                          "1.1754944e-38",
+                          "1.1754942e-38",
+                          "1e-45",
+                          "0",
+                          "-0",
+                          "0.0e5",
+                          "-0.000",
+                          "9007199254740993",
+                          "9007199254740993e-10",
+                          "1e22",
+                          "1e-22",
+                          "1e23"})
+        check(t);
+    for (int i = 0; i < 200000; ++i) {
+        std::string t = rng() % 4 == 0 ? "-" : "";
+        const int digits = 1 + int(rng() % 20);
+        const int point = int(rng() % (digits + 2)) - 1; // -1: no point
+        for (int d = 0; d < digits; ++d) {
+            if (d == point) t += '.';
+            t += char('0' + rng() % 10);
+        }
+        if (rng() % 3 == 0) {
+            t += 'e';
+            t += std::to_string(int(rng() % 61) - 30);
+        }
+        check(t);
+        // Halfway cases: an odd multiple of half a float ulp, written out exactly.
+        const uint32_t mantissa = uint32_t(rng() % (1u << 23)) | (1u << 23);
+        check(std::to_string(uint64_t(mantissa) * 2 + 1) + "e0");
     }
 }
 

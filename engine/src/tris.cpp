@@ -2,6 +2,8 @@
 #include "tris.h"
 
 #include <algorithm>
+#include <array>
+#include <atomic>
 #include <cerrno>
 #include <charconv>
 #include <cmath>
@@ -10,6 +12,9 @@
 #include <functional>
 #include <limits>
 #include <memory>
+
+#include <tbb/parallel_for.h>
+#include <tbb/parallel_invoke.h>
 
 #include <fcntl.h>
 #include <sys/mman.h>
@@ -111,20 +116,71 @@ FileBytes::FileBytes(const std::string& path) {
     if (!map_) data_ = readFile(path); // pipes, empty files, or mmap refused: read it
 }
 
-void FileBytes::release(size_t bytes) {
-    // Whole pages before `bytes` only; they are file-backed, so dropping them loses nothing.
+void FileBytes::release(size_t begin, size_t end) {
+    // Whole pages inside [begin, end) only; they are file-backed, so dropping them loses nothing
+    // (a later read maps them again from the page cache).
     const size_t page = size_t(sysconf(_SC_PAGESIZE));
-    const size_t end = std::min(bytes, size_) / page * page;
-    if (map_ && end > released_)
-        ::madvise(static_cast<char*>(map_) + released_, end - released_, MADV_DONTNEED);
-    released_ = std::max(released_, end);
+    begin = (begin + page - 1) / page * page;
+    end = std::min(end, size_) / page * page;
+    if (map_ && end > begin)
+        ::madvise(static_cast<char*>(map_) + begin, end - begin, MADV_DONTNEED);
 }
 
 FileBytes::~FileBytes() {
     if (map_) ::munmap(map_, size_);
 }
 
+namespace {
+
+// The common case of parseNumber, exactly: [sign] digits [. digits] [e|E [sign] digits] with at
+// most 19 digits. With the digits as an integer m < 2^53 and a power of ten 10^e, |e| <= 22,
+// both exact doubles, one multiplication or division rounds m * 10^e correctly to double
+// (Clinger's fast path); rounding that double to float is then correct too unless it lies
+// exactly halfway between two floats, or outside the normal float range. Returns false for
+// all of those and for any other syntax: then from_chars decides.
+bool parseSimpleDecimal(std::string_view token, float& value) {
+    static constexpr double kPow10[23] = {1e0,  1e1,  1e2,  1e3,  1e4,  1e5,  1e6,  1e7,
+                                          1e8,  1e9,  1e10, 1e11, 1e12, 1e13, 1e14, 1e15,
+                                          1e16, 1e17, 1e18, 1e19, 1e20, 1e21, 1e22};
+    const char* p = token.data();
+    const char* const end = p + token.size();
+    const bool negative = p < end && *p == '-';
+    if (p < end && (*p == '-' || *p == '+')) ++p;
+    uint64_t m = 0;
+    int digits = 0, exponent = 0;
+    const auto digit = [&](const char* at) { return at < end && unsigned(*at - '0') <= 9; };
+    for (; digit(p); ++p, ++digits) m = m * 10 + uint64_t(*p - '0');
+    if (p < end && *p == '.') {
+        for (++p; digit(p); ++p, ++digits, --exponent) m = m * 10 + uint64_t(*p - '0');
+    }
+    if (digits == 0 || digits > 19) return false;
+    if (p < end && (*p == 'e' || *p == 'E')) {
+        ++p;
+        const bool down = p < end && *p == '-';
+        if (p < end && (*p == '-' || *p == '+')) ++p;
+        int e = 0, eDigits = 0;
+        for (; digit(p) && eDigits < 4; ++p, ++eDigits) e = e * 10 + (*p - '0');
+        if (eDigits == 0 || eDigits == 4) return false;
+        exponent += down ? -e : e;
+    }
+    if (p != end || m > (uint64_t(1) << 53) || exponent < -22 || exponent > 22) return false;
+    double d = double(m);
+    d = exponent < 0 ? d / kPow10[-exponent] : d * kPow10[exponent];
+    if (d != 0 && !(d >= double(std::numeric_limits<float>::min()) &&
+                    d <= double(std::numeric_limits<float>::max())))
+        return false;
+    uint64_t bits;
+    std::memcpy(&bits, &d, sizeof bits);
+    constexpr uint64_t kDropped = (uint64_t(1) << 29) - 1;      // double bits a float does not keep
+    if ((bits & kDropped) == (uint64_t(1) << 28)) return false; // a tie: double rounding
+    value = negative ? -float(d) : float(d);
+    return true;
+}
+
+} // namespace
+
 NumberStatus parseNumber(std::string_view token, float& value) {
+    if (parseSimpleDecimal(token, value)) return NumberStatus::Ok;
     // from_chars takes no '+'; skip one, but not before another sign ("+-1").
     if (token.size() > 1 && token[0] == '+' && token[1] != '-' && token[1] != '+') {
         token.remove_prefix(1);
@@ -165,57 +221,58 @@ std::string describe(std::string_view token) {
 } // namespace text
 
 // --- The triangle format ------------------------------------------------------------------------
+//
+// Parsed in chunks of about TrisParse::chunkBytes that start at line starts (a token or a comment
+// never spans a newline, so every chunk tokenizes on its own), in two parallel passes: the first
+// counts each chunk's tokens and newlines, the second parses each token straight into its slot of
+// the mesh's arrays (token g of the body is field g % 10 of vertex g / 10). Errors are the ones a
+// front-to-back reading meets first: the earliest bad number, else a file too short or too long
+// for its count, each on the line of the token it names.
 
 namespace {
 
-bool isSpace(char c) {
-    return c == ' ' || c == '\t' || c == '\n' || c == '\r' || c == '\v' || c == '\f';
-}
+enum CharClass : uint8_t { kWord, kSpace, kNewline, kHash };
 
-// Whitespace-separated tokens with `#` comments; remembers the line of the latest token so that
-// errors, including "the file ends here", point at a line the reader can see.
-class Tokens {
-  public:
-    Tokens(std::string_view text, const std::string& file) : text_(text), file_(file) {}
+constexpr std::array<CharClass, 256> kCharClass = [] {
+    std::array<CharClass, 256> table{};
+    for (const char c : {' ', '\t', '\r', '\v', '\f'}) table[uint8_t(c)] = kSpace;
+    table[uint8_t('\n')] = kNewline;
+    table[uint8_t('#')] = kHash;
+    return table;
+}();
 
-    // The next token, or an empty view at the end of the text.
-    std::string_view next() {
-        skipSpaceAndComments();
-        const size_t start = pos_;
-        while (pos_ < text_.size() && !isSpace(text_[pos_]) && text_[pos_] != '#') ++pos_;
-        if (pos_ > start) tokenLine_ = line_;
-        return text_.substr(start, pos_ - start);
-    }
-
-    size_t bytesLeft() const { return text_.size() - pos_; }
-    size_t consumed() const { return pos_; }
-
-    [[noreturn]] void fail(const std::string& what) const {
-        throw Error(file_ + ":" + std::to_string(tokenLine_) + ": " + what);
-    }
-
-  private:
-    void skipSpaceAndComments() {
-        while (pos_ < text_.size()) {
-            const char c = text_[pos_];
-            if (c == '#') {
-                const size_t eol = text_.find('\n', pos_);
-                pos_ = eol == std::string_view::npos ? text_.size() : eol;
-            } else if (isSpace(c)) {
-                line_ += c == '\n';
-                ++pos_;
-            } else {
-                break;
+// Calls token(text, line) for each token of text[begin, end) in order, line counted from 0 at
+// `begin`, until it returns false. Returns the newlines seen (all of them if none returned false).
+template <class F>
+uint64_t forEachToken(std::string_view text, size_t begin, size_t end, F&& token) {
+    const char* p = text.data() + begin;
+    const char* const stop = text.data() + end;
+    uint64_t newlines = 0;
+    while (p < stop) {
+        switch (kCharClass[uint8_t(*p)]) {
+        case kWord: {
+            const char* const first = p;
+            while (++p < stop && kCharClass[uint8_t(*p)] == kWord) {
             }
+            if (!token(std::string_view(first, size_t(p - first)), newlines)) return newlines;
+            break;
+        }
+        case kNewline:
+            ++newlines;
+            ++p;
+            break;
+        case kHash: {
+            const void* eol = std::memchr(p, '\n', size_t(stop - p));
+            p = eol ? static_cast<const char*>(eol) : stop;
+            break;
+        }
+        case kSpace:
+            ++p;
+            break;
         }
     }
-
-    std::string_view text_;
-    const std::string& file_;
-    size_t pos_ = 0;
-    int line_ = 1;
-    int tokenLine_ = 1;
-};
+    return newlines;
+}
 
 std::string plural(uint64_t n, const char* noun) {
     return std::to_string(n) + " " + noun + (n == 1 ? "" : "s");
@@ -223,77 +280,218 @@ std::string plural(uint64_t n, const char* noun) {
 
 // Every vertex index must fit the uint32 indices meshes use.
 constexpr uint64_t kMaxTriangles = UINT32_MAX / 3;
-// The smallest vertex is 10 one-character numbers, each after a separator.
-constexpr size_t kMinBytesPerVertex = 10 * 2;
+constexpr int kFields = 10;
+constexpr const char* kField[kFields] = {"x", "y", "z", "nx", "ny", "nz", "r", "g", "b", "a"};
 
-uint64_t readTriangleCount(Tokens& in) {
-    const std::string_view token = in.next();
-    if (token.empty()) in.fail("expected a triangle count, found the end of the file");
-    uint64_t count = 0;
-    const char* end = token.data() + token.size();
-    const auto [ptr, ec] = std::from_chars(token.data(), end, count);
-    if (ptr != end || ec == std::errc::invalid_argument) {
-        float number = 0;
-        if (text::parseNumber(token, number) == text::NumberStatus::Ok && number < 0) {
-            in.fail("expected a non-negative triangle count, found " + text::describe(token));
+struct Chunk {
+    size_t begin = 0, end = 0;
+    uint64_t tokens = 0, newlines = 0;      // pass 1
+    uint64_t firstToken = 0, firstLine = 0; // prefix sums (lines 1-based)
+    bool bad = false;                       // pass 2: the chunk's first bad number
+    uint64_t badToken = 0, badLine = 0;
+    text::NumberStatus badStatus = text::NumberStatus::Ok;
+    std::string_view badText;
+};
+
+// Chunks of about `bytes` bytes covering text[begin, end), each ending just after a newline
+// (or at the end).
+std::vector<Chunk> splitLines(std::string_view text, size_t begin, size_t bytes) {
+    std::vector<Chunk> chunks;
+    while (begin < text.size()) {
+        size_t end = text.size();
+        if (text.size() - begin > bytes) {
+            const size_t eol = text.find('\n', begin + bytes - 1);
+            end = eol == std::string_view::npos ? text.size() : eol + 1;
         }
-        in.fail("expected an integer triangle count, found " + text::describe(token));
+        Chunk& c = chunks.emplace_back();
+        c.begin = begin;
+        c.end = end;
+        begin = end;
     }
-    if (ec == std::errc::result_out_of_range || count > kMaxTriangles) {
-        in.fail("expected a triangle count of at most " + std::to_string(kMaxTriangles) +
-                ", found " + text::describe(token));
+    return chunks;
+}
+
+// v.resize(n) for a large fresh v, asking for transparent huge pages first: first touches of
+// 4 KiB pages (page faults) cost as much as parsing the numbers on a virtual machine.
+void allocate(std::vector<float>& v, size_t n) {
+    v.reserve(n);
+    constexpr uintptr_t kHuge = uintptr_t(2) << 20;
+    const uintptr_t begin = (reinterpret_cast<uintptr_t>(v.data()) + kHuge - 1) & ~(kHuge - 1);
+    const uintptr_t end = reinterpret_cast<uintptr_t>(v.data() + n) & ~(kHuge - 1);
+    if (end > begin) ::madvise(reinterpret_cast<void*>(begin), end - begin, MADV_HUGEPAGE);
+    v.resize(n);
+}
+
+// Pass 1 for one chunk: its tokens and newlines. Without comments, a token starts at each word
+// byte after a non-word byte (a chunk starts after a separator), which the compiler vectorizes.
+void countTokens(std::string_view text, Chunk& c) {
+    const char* p = text.data() + c.begin;
+    const size_t n = c.end - c.begin;
+    if (std::memchr(p, '#', n)) {
+        c.newlines = forEachToken(text, c.begin, c.end, [&](std::string_view, uint64_t) {
+            ++c.tokens;
+            return true;
+        });
+        return;
     }
-    return count;
+    const auto word = [](char ch) {
+        return !(ch == ' ' || uint8_t(uint8_t(ch) - uint8_t('\t')) <= uint8_t('\r' - '\t'));
+    };
+    uint64_t tokens = n > 0 && word(p[0]), newlines = 0;
+    for (size_t i = 1; i < n; ++i) tokens += word(p[i]) & !word(p[i - 1]);
+    for (size_t i = 0; i < n; ++i) newlines += p[i] == '\n';
+    c.tokens = tokens;
+    c.newlines = newlines;
+}
+
+// The token at body index `index` (< the tokens of `chunk`) and its 1-based line.
+std::pair<std::string_view, uint64_t> tokenAt(std::string_view text, const Chunk& chunk,
+                                              uint64_t index) {
+    std::pair<std::string_view, uint64_t> found;
+    uint64_t at = chunk.firstToken;
+    forEachToken(text, chunk.begin, chunk.end, [&](std::string_view token, uint64_t line) {
+        found = {token, chunk.firstLine + line};
+        return at++ < index;
+    });
+    return found;
 }
 
 } // namespace
 
-Mesh parseTris(std::string_view text, const std::string& file,
-               const std::function<void(size_t)>& consumed) {
-    static constexpr const char* kField[10] = {"x", "y", "z", "nx", "ny", "nz", "r", "g", "b", "a"};
-    Tokens in(text, file);
-    const uint64_t triangles = readTriangleCount(in);
-    const uint64_t vertices = 3 * triangles;
+Mesh parseTris(std::string_view text, const std::string& file, const TrisParse& how) {
+    const auto fail = [&](uint64_t line, const std::string& what) {
+        throw Error(file + ":" + std::to_string(line) + ": " + what);
+    };
 
-    // The count is not trusted with memory: reserve only what the rest of the file can hold;
-    // a count it cannot hold ends as a truncated file.
-    Mesh mesh;
-    mesh.reserve(std::min<uint64_t>(vertices, in.bytesLeft() / kMinBytesPerVertex));
-    for (uint64_t v = 0; v < vertices; ++v) {
-        if (consumed && v % (1 << 16) == 0) consumed(in.consumed());
-        float value[10];
-        for (int k = 0; k < 10; ++k) {
-            const std::string_view token = in.next();
-            if (token.empty()) {
-                in.fail("expected " + std::to_string(vertices) + " vertices (" +
-                        plural(triangles, "triangle") + "), found " + std::to_string(v) +
-                        (k > 0 ? " and part of another" : ""));
+    // The count: the first token. The body starts right after it, on its line.
+    std::string_view countToken;
+    uint64_t countLine = 1;
+    forEachToken(text, 0, text.size(), [&](std::string_view token, uint64_t line) {
+        countToken = token;
+        countLine += line;
+        return false;
+    });
+    if (countToken.empty()) fail(1, "expected a triangle count, found the end of the file");
+    uint64_t triangles = 0;
+    {
+        const char* end = countToken.data() + countToken.size();
+        const auto [ptr, ec] = std::from_chars(countToken.data(), end, triangles);
+        if (ptr != end || ec == std::errc::invalid_argument) {
+            float number = 0;
+            if (text::parseNumber(countToken, number) == text::NumberStatus::Ok && number < 0) {
+                fail(countLine,
+                     "expected a non-negative triangle count, found " + text::describe(countToken));
             }
-            switch (text::parseNumber(token, value[k])) {
-            case text::NumberStatus::Ok:
-                break;
-            case text::NumberStatus::NotANumber:
-                in.fail("expected a number for " + std::string(kField[k]) + " of vertex " +
-                        std::to_string(v + 1) + ", found " + text::describe(token));
-            case text::NumberStatus::NotFinite:
-                in.fail("expected a finite number for " + std::string(kField[k]) + " of vertex " +
-                        std::to_string(v + 1) + ", found " + text::describe(token));
-            }
+            fail(countLine,
+                 "expected an integer triangle count, found " + text::describe(countToken));
         }
-        mesh.addVertex(value[0], value[1], value[2], value[3], value[4], value[5], value[6],
-                       value[7], value[8], value[9]);
+        if (ec == std::errc::result_out_of_range || triangles > kMaxTriangles) {
+            fail(countLine, "expected a triangle count of at most " +
+                                std::to_string(kMaxTriangles) + ", found " +
+                                text::describe(countToken));
+        }
     }
-    if (const std::string_view extra = in.next(); !extra.empty()) {
-        in.fail("expected the end of the file after " + plural(triangles, "triangle") + ", found " +
-                text::describe(extra));
+    const uint64_t vertices = 3 * triangles, wanted = kFields * vertices;
+
+    // Pass 1: tokens and newlines per chunk. The count is not trusted with memory; the token
+    // count of the file is. Meanwhile the arrays are allocated for as many vertices as the body
+    // can hold at most (a token takes a byte and a separator), or as the count asks if fewer.
+    const size_t bodyBegin = size_t(countToken.data() + countToken.size() - text.data());
+    std::vector<Chunk> chunks = splitLines(text, bodyBegin, std::max<size_t>(how.chunkBytes, 1));
+    const auto released = [&](const Chunk& c) {
+        if (how.parsed) how.parsed(c.begin, c.end);
+    };
+    Mesh mesh;
+    std::vector<float>* arrays[kFields] = {&mesh.x,  &mesh.y, &mesh.z, &mesh.nx, &mesh.ny,
+                                           &mesh.nz, &mesh.r, &mesh.g, &mesh.b,  &mesh.a};
+    const size_t room = size_t(std::min<uint64_t>(vertices, (text.size() - bodyBegin) / 20)) + 1;
+    tbb::parallel_invoke(
+        [&] {
+            tbb::parallel_for(size_t(0), chunks.size(), [&](size_t i) {
+                countTokens(text, chunks[i]);
+                released(chunks[i]);
+            });
+        },
+        [&] { tbb::parallel_for(0, kFields, [&](int k) { allocate(*arrays[k], room); }); });
+    uint64_t tokens = 0, lines = countLine;
+    for (Chunk& c : chunks) {
+        c.firstToken = tokens;
+        c.firstLine = lines;
+        tokens += c.tokens;
+        lines += c.newlines;
     }
+
+    // Pass 2: the numbers, each into its place. A chunk stops at its first bad number, and
+    // chunks after one that failed need not run at all.
+    const uint64_t parsedTokens = std::min(tokens, wanted);
+    float* field[kFields];
+    for (int k = 0; k < kFields; ++k) field[k] = arrays[k]->data();
+    std::atomic<size_t> firstBad = chunks.size();
+    tbb::parallel_for(size_t(0), chunks.size(), [&](size_t i) {
+        Chunk& c = chunks[i];
+        if (c.firstToken >= parsedTokens || i > firstBad.load(std::memory_order_relaxed)) return;
+        uint64_t g = c.firstToken;
+        forEachToken(text, c.begin, c.end, [&](std::string_view token, uint64_t line) {
+            if (g >= parsedTokens) return false;
+            const text::NumberStatus status =
+                text::parseNumber(token, field[g % kFields][g / kFields]);
+            if (status != text::NumberStatus::Ok) {
+                c.bad = true;
+                c.badToken = g;
+                c.badLine = c.firstLine + line;
+                c.badStatus = status;
+                c.badText = token;
+                size_t seen = firstBad.load(std::memory_order_relaxed);
+                while (i < seen && !firstBad.compare_exchange_weak(seen, i)) {
+                }
+                return false;
+            }
+            ++g;
+            return true;
+        });
+        released(c);
+    });
+
+    if (const size_t i = firstBad.load(); i < chunks.size()) {
+        const Chunk& c = chunks[i];
+        const std::string what = std::string(kField[c.badToken % kFields]) + " of vertex " +
+                                 std::to_string(c.badToken / kFields + 1) + ", found " +
+                                 text::describe(c.badText);
+        fail(c.badLine, c.badStatus == text::NumberStatus::NotFinite
+                            ? "expected a finite number for " + what
+                            : "expected a number for " + what);
+    }
+    const auto chunkOf = [&](uint64_t index) -> const Chunk& {
+        return *std::prev(
+            std::upper_bound(chunks.begin(), chunks.end(), index,
+                             [](uint64_t t, const Chunk& c) { return t < c.firstToken; }));
+    };
+    if (tokens < wanted) {
+        // On the line of the last token (of the count if there is none).
+        const uint64_t line =
+            tokens == 0 ? countLine : tokenAt(text, chunkOf(tokens - 1), tokens - 1).second;
+        fail(line, "expected " + std::to_string(vertices) + " vertices (" +
+                       plural(triangles, "triangle") + "), found " +
+                       std::to_string(tokens / kFields) +
+                       (tokens % kFields > 0 ? " and part of another" : ""));
+    }
+    if (tokens > wanted) {
+        const auto [extra, line] = tokenAt(text, chunkOf(wanted), wanted);
+        fail(line, "expected the end of the file after " + plural(triangles, "triangle") +
+                       ", found " + text::describe(extra));
+    }
+    for (std::vector<float>* v : {&mesh.x, &mesh.y, &mesh.z, &mesh.nx, &mesh.ny, &mesh.nz, &mesh.r,
+                                  &mesh.g, &mesh.b, &mesh.a})
+        v->resize(size_t(vertices));
     return mesh;
 }
 
 Mesh loadTris(const std::string& path) {
     text::FileBytes bytes(path);
     // Let go of the text already parsed: memory stays near the mesh's size, not file + mesh.
-    return parseTris(bytes.view(), path, [&](size_t done) { bytes.release(done); });
+    TrisParse how;
+    how.parsed = [&](size_t begin, size_t end) { bytes.release(begin, end); };
+    return parseTris(bytes.view(), path, how);
 }
 
 } // namespace gz

@@ -16,9 +16,15 @@
 
 namespace gz {
 
-// `consumed`, if given, is told now and then how many bytes of `text` have been parsed.
-Mesh parseTris(std::string_view text, const std::string& file,
-               const std::function<void(size_t)>& consumed = {});
+// How parseTris splits its work: chunks of about chunkBytes bytes (ending at line ends) are
+// parsed in parallel; `parsed`, if given, is told of each byte range [begin, end) of `text` as
+// it is done with it (it may be told twice, and from any thread). The mesh and the errors are
+// the same for every chunk size.
+struct TrisParse {
+    size_t chunkBytes = size_t(1) << 20;
+    std::function<void(size_t begin, size_t end)> parsed;
+};
+Mesh parseTris(std::string_view text, const std::string& file, const TrisParse& how = {});
 Mesh loadTris(const std::string& path); // a missing or unreadable file is a gz::Error
 
 // Text helpers shared by the triangle-file and scene-script parsers, so both read numbers and
@@ -37,15 +43,16 @@ class FileBytes {
     ~FileBytes();
     FileBytes(const FileBytes&) = delete;
     FileBytes& operator=(const FileBytes&) = delete;
-    // Tells the kernel the first `bytes` are no longer needed (a mapping's pages are dropped).
-    void release(size_t bytes);
+    // Tells the kernel bytes [begin, end) are not needed now (a mapping's pages are dropped;
+    // reading them again is still fine).
+    void release(size_t begin, size_t end);
     std::string_view view() const {
         return map_ ? std::string_view(static_cast<const char*>(map_), size_) : data_;
     }
 
   private:
     void* map_ = nullptr;
-    size_t size_ = 0, released_ = 0;
+    size_t size_ = 0;
     std::string data_;
 };
 
