@@ -11,6 +11,7 @@ add_executable(gz_test
     embed_test.cpp
     image_test.cpp
     kernel_test.cpp
+    math_test.cpp
     raster_test.cpp
     reference_test.cpp
     render_test.cpp

@@ -44,8 +44,10 @@ template <class L> inline typename L::F clamp01(typename L::F v) {
 }
 
 // log2 of a positive normal float: exponent from the bits, mantissa m in [sqrt(1/2), sqrt(2)),
-// log2(m) = 2/ln2 * atanh(t), t = (m-1)/(m+1), |t| < 0.172: the odd series to t^9 is exact to
-// float precision (the next term is below 1e-9).
+// log2(m) = 2/ln2 * atanh(t), t = (m-1)/(m+1), |t| < 0.172: the odd series to t^7, evaluated by
+// Estrin's scheme (three FMAs deep instead of four: the pow is a latency chain). Absolute error
+// below 2e-7 + 2^-23 |log2 x|: the terms left out sum to below 4.4e-8 (2/(9 ln2) t^9 / (1-t^2)),
+// t carries the reciprocal's error, the rest is rounding (tests/math_test.cpp).
 template <class L> inline typename L::F log2Positive(typename L::F x) {
     using F = typename L::F;
     using I = typename L::I;
@@ -57,15 +59,17 @@ template <class L> inline typename L::F log2Positive(typename L::F x) {
     F e = L::toFloat(exponent) + L::select(high, F(1.f), F(0.f));
     F t = (m - F(1.f)) * reciprocal<L>(m + F(1.f));
     F t2 = t * t;
-    F p = L::madd(t2, F(0.32059889f), F(0.41219858f)); // 2/(9 ln2), 2/(7 ln2)
-    p = L::madd(t2, p, F(0.57707802f));                // 2/(5 ln2)
-    p = L::madd(t2, p, F(0.96179669f));                // 2/(3 ln2)
-    p = L::madd(t2, p, F(2.88539008f));                // 2/ln2
+    F t4 = t2 * t2;
+    F low = L::madd(t2, F(0.96179669f), F(2.88539008f));  // 2/(3 ln2), 2/ln2
+    F high4 = L::madd(t2, F(0.41219858f), F(0.57707802f)); // 2/(7 ln2), 2/(5 ln2)
+    F p = L::madd(t4, high4, low);
     return L::madd(t, p, e);
 }
 
-// 2^y for y in [-126, 0] (clamped to it): y = n + f, n = round(y), |f| <= 1/2;
-// 2^f by its Taylor series to f^7 (error below 1e-8), 2^n from the exponent bits.
+// 2^y for y in [-126, 0] (clamped to it): y = n + f, n = round(y), |f| <= 1/2; 2^f by its
+// Taylor series to f^6 (truncation below 1.8e-7 relative: ln2^7/7! 2^-7 / 2^-1/2), evaluated by
+// Estrin's scheme (three FMAs deep instead of seven), 2^n from the exponent bits. Relative error
+// below 3e-7 with rounding.
 template <class L> inline typename L::F exp2NonPositive(typename L::F y) {
     using F = typename L::F;
     using I = typename L::I;
@@ -73,19 +77,20 @@ template <class L> inline typename L::F exp2NonPositive(typename L::F y) {
     const F roundMagic(12582912.f); // 1.5 * 2^23: adding and subtracting it rounds to an integer
     F n = (y + roundMagic) - roundMagic;
     F f = y - n;
-    F p = L::madd(f, F(1.5252734e-5f), F(1.5403530e-4f)); // ln2^7/7!, ln2^6/6!
-    p = L::madd(f, p, F(1.3333558e-3f));                  // ln2^5/5!
-    p = L::madd(f, p, F(9.6181291e-3f));                  // ln2^4/4!
-    p = L::madd(f, p, F(5.5504109e-2f));                  // ln2^3/3!
-    p = L::madd(f, p, F(2.4022651e-1f));                  // ln2^2/2!
-    p = L::madd(f, p, F(6.9314718e-1f));                  // ln2
-    p = L::madd(f, p, F(1.f));
+    F f2 = f * f;
+    F f4 = f2 * f2;
+    F p01 = L::madd(f, F(6.9314718e-1f), F(1.f));           // ln2, 1
+    F p23 = L::madd(f, F(5.5504109e-2f), F(2.4022651e-1f)); // ln2^3/3!, ln2^2/2!
+    F p46 = L::madd(f, F(1.3333558e-3f), F(9.6181291e-3f)); // ln2^5/5!, ln2^4/4!
+    p46 = L::madd(f2, F(1.5403530e-4f), p46);               // ln2^6/6!
+    F p = L::madd(f4, p46, L::madd(f2, p23, p01));
     F scale = L::asFloat(L::shiftLeft(L::truncToInt(n) + I(127), 23));
     return p * scale;
 }
 
-// x^s for x >= 0 and s >= 0, with 0^0 = 1 (as std::pow). Exact at x = 0; relative error about
-// 1e-7 * (1 + s) elsewhere.
+// x^s for x >= 0 and s >= 0, with 0^0 = 1 (as std::pow). Exact at x = 0; elsewhere relative
+// error below 3e-7 + ln2 (2e-7 s + 2^-22 |s log2 x|): exp2's, and ln2 times the absolute error
+// of s log2 x (s times log2's, and its rounding). Below FLT_MIN results clamp to FLT_MIN.
 template <class L>
 inline typename L::F powNonNegative(typename L::F x, typename L::F s, typename L::F powOfZero) {
     using F = typename L::F;

@@ -1,0 +1,85 @@
+// math_test.cpp — the kernels' bounded-error math (shade.inl) against double precision, to the
+// bounds their comments state. shade.inl is built here once more at the baseline ISA, inside its
+// own namespace (gz::mathtest, so nothing meets the engine's copies at link time), and tested on
+// one lane: the wide lanes compute the same bits (kernel_test.cpp checks that at every ISA).
+#define GZ_ISA mathtest
+#define GZ_ISA_FMA 0
+#include "kernels.h"
+#include "simd/lanes.h"
+
+namespace gz::mathtest {
+#include "shade.inl"
+} // namespace gz::mathtest
+
+#include <gtest/gtest.h>
+
+#include <bit>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <vector>
+
+namespace gz::mathtest {
+namespace {
+
+// Floats spread over [lo, hi]: every 2^k-th float, so each binade is sampled evenly.
+std::vector<float> sweep(float lo, float hi, uint32_t step) {
+    std::vector<float> v;
+    for (uint32_t b = std::bit_cast<uint32_t>(lo); b <= std::bit_cast<uint32_t>(hi); b += step)
+        v.push_back(std::bit_cast<float>(b));
+    return v;
+}
+
+// The largest error seen over a sweep, printed so the margins to the stated bounds show.
+TEST(KernelMath, Log2WithinItsBound) {
+    // Series truncation (4.4e-8) and t's error (the reciprocal's 2^-22 relative, times
+    // |t p| < 0.5): 2e-7 absolute; plus the rounding of the result and of the exponent sum.
+    double worst = 0;
+    for (const float x : sweep(std::numeric_limits<float>::min(), 1e30f, 997)) {
+        const double want = std::log2(double(x)), got = log2Positive<Scalar>(x);
+        const double err = std::abs(got - want) - 0x1p-23 * std::abs(want);
+        ASSERT_LE(err, 2e-7) << "x = " << x;
+        worst = std::max(worst, err);
+    }
+    std::printf("log2: worst error %.3g (bound 2e-7 + 2^-23 |log2 x|)\n", worst);
+}
+
+TEST(KernelMath, Exp2WithinItsBound) {
+    // The series' 1.8e-7 relative, plus the rounding of its terms and of the product.
+    double worst = 0;
+    for (int i = 0; i <= 1 << 20; ++i) {
+        const float y = -126.f * float(i) / float(1 << 20);
+        const double want = std::exp2(double(y)), got = exp2NonPositive<Scalar>(y);
+        ASSERT_LE(std::abs(got - want), 3e-7 * want) << "y = " << y;
+        worst = std::max(worst, std::abs(got - want) / want);
+    }
+    std::printf("exp2: worst relative error %.3g (bound 3e-7)\n", worst);
+}
+
+TEST(KernelMath, PowWithinItsBound) {
+    // x^s = 2^(s log2 x): exp2's 3e-7 relative, plus ln2 times the absolute error of y = s log2 x
+    // (s times log2's, and y's own rounding to float): 3e-7 + ln2 (2e-7 s + 2^-22 |y|).
+    // Results below FLT_MIN clamp to it.
+    for (const float s : {0.5f, 1.f, 3.f, 12.f, 50.f, 128.f, 1000.f}) {
+        double worst = 0;
+        for (const float x : sweep(1e-30f, 1.f, 4099)) {
+            const double want = std::pow(double(x), double(s));
+            const double got = powNonNegative<Scalar>(x, s, 0.f);
+            if (want < double(std::numeric_limits<float>::min())) {
+                ASSERT_LE(got, double(std::numeric_limits<float>::min()) * (1 + 1e-6));
+                continue;
+            }
+            const double y = std::abs(double(s) * std::log2(double(x)));
+            const double bound = 3e-7 + 0.6931472 * (2e-7 * s + 0x1p-22 * y);
+            ASSERT_LE(std::abs(got - want), bound * want) << "x = " << x << ", s = " << s;
+            worst = std::max(worst, std::abs(got - want) / want / bound);
+        }
+        std::printf("pow s=%g: worst error %.2f of the bound\n", double(s), worst);
+        EXPECT_EQ(powNonNegative<Scalar>(0.f, s, 0.f), 0.f);
+    }
+    EXPECT_EQ(powNonNegative<Scalar>(0.f, 0.f, 1.f), 1.f); // 0^0 = 1, as std::pow
+    EXPECT_EQ(powNonNegative<Scalar>(1.f, 12.f, 0.f), 1.f);
+}
+
+} // namespace
+} // namespace gz::mathtest
