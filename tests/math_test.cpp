@@ -81,5 +81,32 @@ TEST(KernelMath, PowWithinItsBound) {
     EXPECT_EQ(powNonNegative<Scalar>(1.f, 12.f, 0.f), 1.f);
 }
 
+// The lighting drops x^s below 2^-25 (ShadeParams::specularCut) and nothing larger. One light
+// straight ahead, N = (0,0,1) as given (lightPhong does not normalize), orthographic: N.L = L.z
+// and R.V = R.z = L.z exactly, so the red output is min(kS I x^s, 1) with x = L.z.
+TEST(KernelMath, SpecularDropsOnlyNegligibleTerms) {
+    for (const float s : {0.f, 1.f, 3.f, 12.f, 128.f}) {
+        int dropped = 0;
+        for (const float x : sweep(1e-6f, 1.f, 8191)) {
+            const LightK light{0, std::sqrt(1 - x * x), x, 0, 0, 0, 1, 1, 1};
+            const ShadeParams sp(&light, 1, 0.f, s);
+            float r = 1, g = 1, b = 1;
+            lightPhong<Scalar, false>(sp, 0.f, 0.f, 1.f, 0.f, 0.f, 1.f, r, g, b);
+            const double want = std::pow(double(x), double(s));
+            const double y = std::abs(double(s) * std::log2(double(x)));
+            const double bound = 3e-7 + 0.6931472 * (2e-7 * s + 0x1p-22 * y);
+            if (want >= 0x1p-25) {
+                ASSERT_LE(std::abs(r - want), bound * want) << "x = " << x << ", s = " << s;
+            } else {
+                ASSERT_LE(r, 0x1p-25 * (1 + bound)) << "x = " << x << ", s = " << s;
+                dropped += r == 0.f;
+            }
+        }
+        if (s >= 3.f) {
+            EXPECT_GT(dropped, 0) << "s = " << s << ": the cut never acted";
+        }
+    }
+}
+
 } // namespace
 } // namespace gz::mathtest

@@ -5,7 +5,20 @@
 
 #include <gz/mesh.h>
 
+#include <cmath>
+
 namespace gz {
+
+ShadeParams::ShadeParams(const LightK* lights_, int lightCount_, float kA_, float s_)
+    : lights(lights_), lightCount(lightCount_), kA(kA_), s(s_) {
+    specularCut = s > 0.f ? float(std::exp2(-25.0 / double(s))) : INFINITY;
+    nonNegativeLights = true;
+    for (int i = 0; i < lightCount; ++i) {
+        const LightK& l = lights[i];
+        for (const float k : {l.kdR, l.kdG, l.kdB, l.ksR, l.ksG, l.ksB})
+            nonNegativeLights = nonNegativeLights && k >= 0.f;
+    }
+}
 
 Isa resolveIsa(Isa requested) {
     if (requested != Isa::Auto) return requested;

@@ -25,10 +25,20 @@ struct LightK {
     float ksR, ksG, ksB;
 };
 
+// A draw's lights and material as the lighting code uses them. The last two members are derived
+// from the others by the constructor, once per draw instead of once per fragment.
 struct ShadeParams {
+    ShadeParams() = default;
+    ShadeParams(const LightK* lights, int lightCount, float kA, float s); // dispatch.cpp
     const LightK* lights = nullptr;
     int lightCount = 0;
     float kA = 0, s = 0;
+    // x^s for 0 <= x < specularCut is taken to be 0^s. For s > 0 the cut is 2^(-25/s), so what
+    // is dropped is below 2^-25 (under half an ulp of 1); for s = 0 it is +inf, since then every
+    // x^s is 1 = 0^0: no pow is evaluated at all.
+    float specularCut = 0;
+    // Every light's kD*I and kS*I are >= 0: lit terms need only the upper clamp.
+    bool nonNegativeLights = false;
 };
 
 // The vertex stage: consumes object-space SoA attributes, produces clip positions and varyings.

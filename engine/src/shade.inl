@@ -60,7 +60,7 @@ template <class L> inline typename L::F log2Positive(typename L::F x) {
     F t = (m - F(1.f)) * reciprocal<L>(m + F(1.f));
     F t2 = t * t;
     F t4 = t2 * t2;
-    F low = L::madd(t2, F(0.96179669f), F(2.88539008f));  // 2/(3 ln2), 2/ln2
+    F low = L::madd(t2, F(0.96179669f), F(2.88539008f));   // 2/(3 ln2), 2/ln2
     F high4 = L::madd(t2, F(0.41219858f), F(0.57707802f)); // 2/(7 ln2), 2/(5 ln2)
     F p = L::madd(t4, high4, low);
     return L::madd(t, p, e);
@@ -106,6 +106,7 @@ inline void lightPhong(const ShadeParams& sp, typename L::F nx, typename L::F ny
                        typename L::F& g, typename L::F& b) {
     using F = typename L::F;
     const F kA(sp.kA), s(sp.s), powOfZero(sp.s == 0.f ? 1.f : 0.f), zero(0.f);
+    const F cut(sp.specularCut);
     // kA*c + 0: the sum starts at +0 rather than -0, so a light that adds +0 to every lane can
     // be skipped without changing a bit (below).
     F outR = L::madd(r, kA, zero), outG = L::madd(g, kA, zero), outB = L::madd(b, kA, zero);
@@ -129,16 +130,17 @@ inline void lightPhong(const ShadeParams& sp, typename L::F nx, typename L::F ny
         } else {
             rdv = rz;
         }
-        // No highlight on the side facing away from the light. Where no lit lane sees the
-        // mirror direction (R.V <= 0), x^s is 0^s for all of them: skip the pow.
+        // No highlight on the side facing away from the light. x^s is evaluated only where it
+        // is not negligible (x >= specularCut, see ShadeParams), and only if some lane needs it:
+        // stamps are coherent, so away from highlights no lane does.
         const F x = L::max(rdv, zero);
-        F specular = L::any(lit & (rdv > zero))
-                         ? L::select(lit, powNonNegative<L>(x, s, powOfZero), zero)
-                         : L::select(lit, powOfZero, zero);
+        const auto needPow = lit & (x >= cut);
+        F specular = L::select(lit, powOfZero, zero);
+        if (L::any(needPow))
+            specular = L::select(needPow, powNonNegative<L>(x, s, powOfZero), specular);
         // Both terms are products of non-negative lanes and the light's kD*I, kS*I: when those
         // are >= 0 (every real light), only the upper clamp can act.
-        if (l.kdR >= 0.f && l.kdG >= 0.f && l.kdB >= 0.f && l.ksR >= 0.f && l.ksG >= 0.f &&
-            l.ksB >= 0.f) {
+        if (sp.nonNegativeLights) {
             const F one(1.f);
             outR = outR + L::min(diffuse * F(l.kdR), one);
             outG = outG + L::min(diffuse * F(l.kdG), one);
