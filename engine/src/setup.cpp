@@ -48,14 +48,20 @@ ClipVertex intersect(const ClipVertex& in, double dIn, const ClipVertex& out, do
 
 int64_t floorDiv(int64_t a, int64_t b) { return a >= 0 ? a / b : -((-a + b - 1) / b); }
 
-// A plane through three (x, y, f) points, as a0 + dx (x - x0) + dy (y - y0).
-Plane planeOf(const double f[3], const double x[3], const double y[3]) {
-    const double dx1 = x[1] - x[0], dy1 = y[1] - y[0], dx2 = x[2] - x[0], dy2 = y[2] - y[0];
-    const double det = dx1 * dy2 - dx2 * dy1;
-    const double df1 = f[1] - f[0], df2 = f[2] - f[0];
-    return Plane{float(f[0]), float((df1 * dy2 - df2 * dy1) / det),
-                 float((df2 * dx1 - df1 * dx2) / det)};
-}
+// Planes through the three screen positions of a triangle, (x_i, y_i, f_i) for several f: the
+// positions' differences and the reciprocal of their determinant are shared by all of them.
+struct PlaneBasis {
+    double dx1, dy1, dx2, dy2, invDet;
+    PlaneBasis(const double x[3], const double y[3])
+        : dx1(x[1] - x[0]), dy1(y[1] - y[0]), dx2(x[2] - x[0]), dy2(y[2] - y[0]),
+          invDet(1.0 / (dx1 * dy2 - dx2 * dy1)) {}
+    // As a0 + dx (x - x[0]) + dy (y - y[0]).
+    Plane of(const double f[3]) const {
+        const double df1 = f[1] - f[0], df2 = f[2] - f[0];
+        return Plane{float(f[0]), float((df1 * dy2 - df2 * dy1) * invDet),
+                     float((df2 * dx1 - df1 * dx2) * invDet)};
+    }
+};
 
 class TriangleEmitter {
   public:
@@ -116,10 +122,11 @@ class TriangleEmitter {
         t.refX = float(x[0] - 0.5);
         t.refY = float(y[0] - 0.5);
         const double q1[3] = {0.0, invW[1], 0.0}, q2[3] = {0.0, 0.0, invW[2]};
-        t.depth = planeOf(depth, x, y);
-        t.rw = planeOf(invW, x, y);
-        t.q1 = planeOf(q1, x, y);
-        t.q2 = planeOf(q2, x, y);
+        const PlaneBasis basis(x, y);
+        t.depth = basis.of(depth);
+        t.rw = basis.of(invW);
+        t.q1 = basis.of(q1);
+        t.q2 = basis.of(q2);
         for (int k = 0; k < kVaryings; ++k) {
             t.v0[k] = float(v[0]->v[k]);
             t.d1[k] = float(v[1]->v[k] - v[0]->v[k]);
