@@ -10,12 +10,13 @@ micro = json.load(open(micro_path))
 frames = [json.loads(line) for line in open(frames_path) if line.strip()]
 
 # The derived compute bound of the 8-lane Phong kernel (bench/README.md): vector ALU
-# instructions per 8-fragment step, 45 + 81 per light, through two pipes at 3.4 GHz.
+# instructions per 8-fragment step, 49 + 93 per light, through two pipes at 3.4 GHz.
 GHZ, PIPES = 3.4, 2
+STEP_OPS, LIGHT_OPS = 49, 93
 
 
 def bound(lights):
-    return 8 * GHZ * 1e9 / ((45 + 81 * lights) / PIPES)
+    return 8 * GHZ * 1e9 / ((STEP_OPS + LIGHT_OPS * lights) / PIPES)
 
 
 def median(name):
@@ -67,6 +68,13 @@ for area in (1, 16, 256, 65000):
     if s and w:
         lines.append(f"| {area} | {s['triangles/s'] / 1e6:.2f} M | {w['triangles/s'] / 1e6:.2f} M | "
                      f"{w['fragments/s'] / 1e6:.0f} M |")
+
+lines += ["", "## Loading the seed format (200k triangles, 47 MB in memory)", "",
+          "| parser | MB/s |", "|---|---|"]
+for arg, label in (("0", "one chunk (one thread)"), ("1048576", "1 MiB chunks in parallel (all cores)")):
+    b = median(f"parse/chunk:{arg}/real_time")
+    if b:
+        lines.append(f"| {label} | {b['bytes_per_second'] / 1e6:.0f} |")
 
 lines += ["", "## Whole 1920x1080 frames: Gz against Mesa llvmpipe", "",
           "Each scene renders 11 times on each side (`gz_llvmpipe SCENE --repeat 10`); times in ms, "

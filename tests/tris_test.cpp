@@ -11,7 +11,6 @@
 #include <filesystem>
 #include <fstream>
 #include <functional>
-#include <mutex>
 #include <random>
 
 #include <unistd.h>
@@ -140,25 +139,34 @@ TEST(TrisErrors, LinesAndVerticesAreCountedAcrossChunks) {
         "expected a finite number for z of vertex 8, found 'nan'");
 }
 
-TEST(Tris, ParsedRangesCoverTheFile) {
-    const std::string text = messyFile(10);
+// Windows are announced before they are read and after they are parsed, in file order, and
+// together cover everything after the count ("# generated\n100").
+TEST(Tris, WindowsCoverTheFileInOrder) {
+    const std::string text = messyFile(100);
+    const size_t body = text.find("100") + 3;
     for (const size_t chunk : kChunkSizes) {
-        std::vector<char> covered(text.size(), 0);
-        std::mutex m;
+        SCOPED_TRACE("chunkBytes " + std::to_string(chunk));
+        std::vector<std::pair<char, std::pair<size_t, size_t>>> events;
         TrisParse how;
         how.chunkBytes = chunk;
-        how.parsed = [&](size_t begin, size_t end) {
-            std::lock_guard lock(m);
-            ASSERT_LE(begin, end);
-            ASSERT_LE(end, text.size());
-            std::fill(covered.begin() + long(begin), covered.begin() + long(end), 1);
-        };
-        parseTris(text, "ranges.tris", how);
-        // Everything after the count ("# generated\n10") is reported as parsed.
-        const size_t body = text.find("10") + 2;
-        EXPECT_EQ(std::count(covered.begin() + long(body), covered.end(), 1),
-                  long(text.size() - body))
-            << "chunkBytes " << chunk;
+        how.reading = [&](size_t begin, size_t end) { events.push_back({'r', {begin, end}}); };
+        how.parsed = [&](size_t begin, size_t end) { events.push_back({'p', {begin, end}}); };
+        parseTris(text, "windows.tris", how);
+        ASSERT_FALSE(events.empty());
+        ASSERT_EQ(events.size() % 2, 0u);
+        size_t at = body;
+        for (size_t i = 0; i < events.size(); i += 2) {
+            EXPECT_EQ(events[i].first, 'r');
+            EXPECT_EQ(events[i + 1].first, 'p');
+            EXPECT_EQ(events[i].second, events[i + 1].second);
+            EXPECT_EQ(events[i].second.first, at);
+            EXPECT_LT(events[i].second.first, events[i].second.second);
+            at = events[i].second.second;
+        }
+        EXPECT_EQ(at, text.size());
+        if (chunk == 1) {
+            EXPECT_GT(events.size(), 2u) << "one window only: the loop is untested";
+        }
     }
 }
 

@@ -126,6 +126,16 @@ void FileBytes::release(size_t begin, size_t end) {
         ::madvise(static_cast<char*>(map_) + begin, end - begin, MADV_DONTNEED);
 }
 
+void FileBytes::populate(size_t begin, size_t end) {
+    // One system call maps the range (instead of a page fault per few pages); kernels before
+    // 5.14 refuse MADV_POPULATE_READ, and then the pages fault in as they are read.
+    const size_t page = size_t(sysconf(_SC_PAGESIZE));
+    begin = begin / page * page;
+    end = std::min(end, size_);
+    if (map_ && end > begin)
+        ::madvise(static_cast<char*>(map_) + begin, end - begin, MADV_POPULATE_READ);
+}
+
 FileBytes::~FileBytes() {
     if (map_) ::munmap(map_, size_);
 }
@@ -393,64 +403,67 @@ Mesh parseTris(std::string_view text, const std::string& file, const TrisParse& 
     }
     const uint64_t vertices = 3 * triangles, wanted = kFields * vertices;
 
-    // Pass 1: tokens and newlines per chunk. The count is not trusted with memory; the token
-    // count of the file is. Meanwhile the arrays are allocated for as many vertices as the body
-    // can hold at most (a token takes a byte and a separator), or as the count asks if fewer.
+    // The body in windows of kWindowChunks chunks, one after the other; in each, pass 1 counts
+    // the tokens and newlines of its chunks and pass 2 parses them, so the window's pages are
+    // mapped once and then let go of. The count is not trusted with memory: the arrays are sized
+    // for as many vertices as the body can hold at most (a token takes a byte and a separator),
+    // or as the count asks if fewer, and allocated while the first window is counted.
     const size_t bodyBegin = size_t(countToken.data() + countToken.size() - text.data());
     std::vector<Chunk> chunks = splitLines(text, bodyBegin, std::max<size_t>(how.chunkBytes, 1));
-    const auto released = [&](const Chunk& c) {
-        if (how.parsed) how.parsed(c.begin, c.end);
-    };
     Mesh mesh;
     std::vector<float>* arrays[kFields] = {&mesh.x,  &mesh.y, &mesh.z, &mesh.nx, &mesh.ny,
                                            &mesh.nz, &mesh.r, &mesh.g, &mesh.b,  &mesh.a};
     const size_t room = size_t(std::min<uint64_t>(vertices, (text.size() - bodyBegin) / 20)) + 1;
-    tbb::parallel_invoke(
-        [&] {
-            tbb::parallel_for(size_t(0), chunks.size(), [&](size_t i) {
-                countTokens(text, chunks[i]);
-                released(chunks[i]);
-            });
-        },
-        [&] { tbb::parallel_for(0, kFields, [&](int k) { allocate(*arrays[k], room); }); });
+    constexpr size_t kWindowChunks = 32;
+    const auto countWindow = [&](size_t begin, size_t end) {
+        tbb::parallel_for(begin, end, [&](size_t i) { countTokens(text, chunks[i]); });
+    };
     uint64_t tokens = 0, lines = countLine;
-    for (Chunk& c : chunks) {
-        c.firstToken = tokens;
-        c.firstLine = lines;
-        tokens += c.tokens;
-        lines += c.newlines;
-    }
-
-    // Pass 2: the numbers, each into its place. A chunk stops at its first bad number, and
-    // chunks after one that failed need not run at all.
-    const uint64_t parsedTokens = std::min(tokens, wanted);
-    float* field[kFields];
-    for (int k = 0; k < kFields; ++k) field[k] = arrays[k]->data();
     std::atomic<size_t> firstBad = chunks.size();
-    tbb::parallel_for(size_t(0), chunks.size(), [&](size_t i) {
-        Chunk& c = chunks[i];
-        if (c.firstToken >= parsedTokens || i > firstBad.load(std::memory_order_relaxed)) return;
-        uint64_t g = c.firstToken;
-        forEachToken(text, c.begin, c.end, [&](std::string_view token, uint64_t line) {
-            if (g >= parsedTokens) return false;
-            const text::NumberStatus status =
-                text::parseNumber(token, field[g % kFields][g / kFields]);
-            if (status != text::NumberStatus::Ok) {
-                c.bad = true;
-                c.badToken = g;
-                c.badLine = c.firstLine + line;
-                c.badStatus = status;
-                c.badText = token;
-                size_t seen = firstBad.load(std::memory_order_relaxed);
-                while (i < seen && !firstBad.compare_exchange_weak(seen, i)) {
+    for (size_t w = 0; w < chunks.size() && firstBad.load() == chunks.size(); w += kWindowChunks) {
+        const size_t end = std::min(chunks.size(), w + kWindowChunks);
+        if (how.reading) how.reading(chunks[w].begin, chunks[end - 1].end);
+        if (w == 0) {
+            tbb::parallel_invoke(
+                [&] { countWindow(w, end); },
+                [&] { tbb::parallel_for(0, kFields, [&](int k) { allocate(*arrays[k], room); }); });
+        } else {
+            countWindow(w, end);
+        }
+        for (size_t i = w; i < end; ++i) {
+            chunks[i].firstToken = tokens;
+            chunks[i].firstLine = lines;
+            tokens += chunks[i].tokens;
+            lines += chunks[i].newlines;
+        }
+        // Pass 2: the numbers, each into its place (token g is field g % 10 of vertex g / 10),
+        // up to the last one the count asks for. A chunk stops at its first bad number; chunks
+        // after one that failed need not run, and neither do later windows.
+        tbb::parallel_for(w, end, [&](size_t i) {
+            Chunk& c = chunks[i];
+            if (c.firstToken >= wanted || i > firstBad.load(std::memory_order_relaxed)) return;
+            uint64_t g = c.firstToken;
+            forEachToken(text, c.begin, c.end, [&](std::string_view token, uint64_t line) {
+                if (g >= wanted) return false;
+                const text::NumberStatus status =
+                    text::parseNumber(token, arrays[g % kFields]->data()[g / kFields]);
+                if (status != text::NumberStatus::Ok) {
+                    c.bad = true;
+                    c.badToken = g;
+                    c.badLine = c.firstLine + line;
+                    c.badStatus = status;
+                    c.badText = token;
+                    size_t seen = firstBad.load(std::memory_order_relaxed);
+                    while (i < seen && !firstBad.compare_exchange_weak(seen, i)) {
+                    }
+                    return false;
                 }
-                return false;
-            }
-            ++g;
-            return true;
+                ++g;
+                return true;
+            });
         });
-        released(c);
-    });
+        if (how.parsed) how.parsed(chunks[w].begin, chunks[end - 1].end);
+    }
 
     if (const size_t i = firstBad.load(); i < chunks.size()) {
         const Chunk& c = chunks[i];
@@ -490,6 +503,7 @@ Mesh loadTris(const std::string& path) {
     text::FileBytes bytes(path);
     // Let go of the text already parsed: memory stays near the mesh's size, not file + mesh.
     TrisParse how;
+    how.reading = [&](size_t begin, size_t end) { bytes.populate(begin, end); };
     how.parsed = [&](size_t begin, size_t end) { bytes.release(begin, end); };
     return parseTris(bytes.view(), path, how);
 }

@@ -17,11 +17,12 @@
 namespace gz {
 
 // How parseTris splits its work: chunks of about chunkBytes bytes (ending at line ends) are
-// parsed in parallel; `parsed`, if given, is told of each byte range [begin, end) of `text` as
-// it is done with it (it may be told twice, and from any thread). The mesh and the errors are
-// the same for every chunk size.
+// counted and parsed in parallel, a window of 32 chunks at a time. `reading`, if given, is told
+// of each window [begin, end) of `text` before it is read, and `parsed` after it is done with
+// it (both from the calling thread). The mesh and the errors are the same for every chunk size.
 struct TrisParse {
     size_t chunkBytes = size_t(1) << 20;
+    std::function<void(size_t begin, size_t end)> reading;
     std::function<void(size_t begin, size_t end)> parsed;
 };
 Mesh parseTris(std::string_view text, const std::string& file, const TrisParse& how = {});
@@ -46,6 +47,8 @@ class FileBytes {
     // Tells the kernel bytes [begin, end) are not needed now (a mapping's pages are dropped;
     // reading them again is still fine).
     void release(size_t begin, size_t end);
+    // Tells the kernel bytes [begin, end) are about to be read (a mapping's pages are mapped).
+    void populate(size_t begin, size_t end);
     std::string_view view() const {
         return map_ ? std::string_view(static_cast<const char*>(map_), size_) : data_;
     }
