@@ -5,11 +5,11 @@
 // never from running the code under test. Hostile files are loaded in a child process under an
 // address-space cap and a time limit, so a crash, a hang or a huge allocation fails its test
 // instead of the whole binary.
-#include <gz/mesh_io.h>
 #include "scenes.h"
 
 #include <gz/image.h>
 #include <gz/mesh.h>
+#include <gz/mesh_io.h>
 
 #include <gtest/gtest.h>
 
@@ -874,15 +874,16 @@ bool mentionsAllocationFailure(const std::string& s) {
 
 // A broken file: a gz::Error naming it, on one line, in time, with no attempt at an absurd
 // allocation (which assimp would report as std::bad_alloc in its error string).
-void expectRejected(const fs::path& path) {
+Outcome expectRejected(const fs::path& path) {
     SCOPED_TRACE(path.string());
     const Outcome o = loadIsolated(path.string());
     EXPECT_EQ(o.kind, Outcome::GzError) << "got " << kindName(o.kind) << ": " << o.detail;
     EXPECT_LT(o.seconds, kTimeLimit);
-    if (o.kind != Outcome::GzError) return;
+    if (o.kind != Outcome::GzError) return o;
     EXPECT_EQ(o.detail.rfind(path.string() + ":", 0), 0u) << o.detail;
     EXPECT_EQ(o.detail.find('\n'), std::string::npos) << o.detail;
     EXPECT_FALSE(mentionsAllocationFailure(o.detail)) << o.detail;
+    return o;
 }
 
 // A file that may or may not be usable: a valid mesh or a gz::Error, in time, no crash.
@@ -1083,6 +1084,134 @@ TEST(MeshHostile, PlyAsAssimpDetectsIt) {
                "ply\nformat ascii 1.0\nelement vertex x3\nproperty float x\nend_header\n1\n");
     writeBytes(dir / "ply_inside.gltf", "ply\nformat ascii 1.0\n");
     for (const auto& e : fs::directory_iterator(dir.path())) expectRejected(e.path());
+}
+
+// PLY faces, written by the tests below: the square z = 0, 0 <= x, y <= 1, as 4 vertices.
+const std::string kPlyVertices =
+    "element vertex 4\nproperty float x\nproperty float y\nproperty float z\n";
+const std::string kPlyVertexLines = "0 0 0\n1 0 0\n0 1 0\n1 1 0\n";
+const std::string kPlyFaces = "element face 2\nproperty list uchar int vertex_indices\n";
+
+// An ASCII PLY of the square's vertices, then `elements` (declarations) and `body` (their lines).
+std::string asciiPly(const std::string& elements, const std::string& body) {
+    return "ply\nformat ascii 1.0\n" + kPlyVertices + elements + "end_header\n" + kPlyVertexLines +
+           body;
+}
+
+// A binary PLY of the square's vertices and `faces`, each a list of count type `countType`
+// (uchar or int) and int indices.
+std::string binaryPly(bool bigEndian, const std::string& countType,
+                      const std::vector<std::vector<int32_t>>& faces) {
+    std::string ply = std::string("ply\nformat binary_") + (bigEndian ? "big" : "little") +
+                      "_endian 1.0\n" + kPlyVertices + "element face " +
+                      std::to_string(faces.size()) + "\nproperty list " + countType +
+                      " int vertex_indices\nend_header\n";
+    const auto add = [&](auto value) {
+        char b[sizeof value];
+        std::memcpy(b, &value, sizeof value);
+        if (bigEndian) std::reverse(b, b + sizeof value);
+        ply.append(b, sizeof value);
+    };
+    for (float v : {0.f, 0.f, 0.f, 1.f, 0.f, 0.f, 0.f, 1.f, 0.f, 1.f, 1.f, 0.f}) add(v);
+    for (const std::vector<int32_t>& face : faces) {
+        if (countType == "int") {
+            add(int32_t(face.size()));
+        } else {
+            add(uint8_t(face.size()));
+        }
+        for (int32_t i : face) add(i);
+    }
+    return ply;
+}
+
+TEST(MeshHostile, PlyFacesOfNoVertices) {
+    // A PLY face of 0 vertex indices made assimp 5.2 fail an assertion in its triangulation,
+    // which aborted the whole process (found by fuzz_mesh: ply_abort_zero_vertex_face). Each
+    // of these did; now each is a quick gz::Error naming the face.
+    TempDir dir;
+    const std::map<std::string, std::pair<std::string, std::string>> files = {
+        {"zero.ply", {asciiPly(kPlyFaces, "3 0 1 2\n0\n"), "in face 1"}},
+        // assimp reads a count that is not a number as 0.
+        {"not_a_number.ply", {asciiPly(kPlyFaces, "x 0 1 2\n3 1 3 2\n"), "in face 0"}},
+        // A property before the indices.
+        {"after_flags.ply",
+         {asciiPly("element face 2\nproperty uchar flags\n"
+                   "property list uchar int vertex_indices\n",
+                   "7 3 0 1 2\n7 0\n"),
+          "in face 1"}},
+        // A file that ends before its faces (padded to pass the size check): assimp reads its
+        // last line, "0 1 0", again for each face.
+        {"ends_early.ply",
+         {"ply\nformat ascii 1.0\n" + kPlyVertices + kPlyFaces + "end_header\n0 0 0\n1 0 0\n" +
+              "1 1 0\n0 1 0" + std::string(30, ' ') + "\n",
+          "in face 0"}},
+        // Binary lists of count 0, both byte orders, 1- and 4-byte counts.
+        {"zero_le.ply", {binaryPly(false, "uchar", {{0, 1, 2}, {}}), "in face 1"}},
+        {"zero_be.ply", {binaryPly(true, "int", {{0, 1, 2}, {}}), "in face 1"}},
+        {"zero_be_uchar.ply", {binaryPly(true, "uchar", {{}, {1, 3, 2}}), "in face 0"}},
+    };
+    for (const auto& [name, file] : files) {
+        writeBytes(dir / name, file.first);
+        const Outcome o = expectRejected(dir / name);
+        EXPECT_NE(
+            o.detail.find("expected faces of 1 or more vertices, found one of 0 " + file.second),
+            std::string::npos)
+            << o.detail;
+    }
+}
+
+TEST(MeshHostile, PlyLaterFaceElementWithMoreFaces) {
+    // assimp 5.2 makes room for the faces of the first "face" element; a later one overwrites
+    // them from the first on, and one with more faces wrote past that array (glibc then aborted
+    // on the corrupted heap).
+    TempDir dir;
+    writeBytes(dir / "longer.ply",
+               asciiPly("element face 1\nproperty list uchar int vertex_indices\n" + kPlyFaces,
+                        "3 0 1 2\n3 0 1 2\n3 1 3 2\n"));
+    const Outcome o = expectRejected(dir / "longer.ply");
+    EXPECT_NE(o.detail.find("expected no more faces in a later 'face' element than the first "
+                            "one's 1, found 2"),
+              std::string::npos)
+        << o.detail;
+}
+
+TEST(MeshHostile, PlyFacesAssimpTakesStillLoad) {
+    // The checks above reject only what assimp cannot take: triangles and quads (ASCII and both
+    // binary byte orders), faces of 1 or 2 vertices (points and lines, dropped), empty lists
+    // that are not the vertex indices, and a face of 0 vertices that a later "face" element
+    // overwrites all load.
+    TempDir dir;
+    const std::map<std::string, std::pair<std::string, std::string>> files = {
+        {"square.ply", {asciiPly(kPlyFaces, "3 0 1 2\n3 1 3 2\n"), "2 triangles"}},
+        {"square_le.ply", {binaryPly(false, "uchar", {{0, 1, 2}, {1, 3, 2}}), "2 triangles"}},
+        {"square_be.ply", {binaryPly(true, "int", {{0, 1, 2}, {1, 3, 2}}), "2 triangles"}},
+        {"quad.ply",
+         {asciiPly("element face 1\nproperty list uchar int vertex_indices\n", "4 0 1 3 2\n"),
+          "2 triangles"}},
+        {"point_and_line.ply",
+         {asciiPly("element face 3\nproperty list uchar int vertex_indices\n",
+                   "3 0 1 2\n1 3\n2 1 3\n"),
+          "1 triangles"}},
+        {"empty_texcoords.ply",
+         {asciiPly(kPlyFaces + "property list uchar float texcoord\n", "3 0 1 2 0\n3 1 3 2 0\n"),
+          "2 triangles"}},
+        {"empty_other_list.ply",
+         {asciiPly("element face 2\nproperty list uchar int flags\n"
+                   "property list uchar int vertex_indices\n",
+                   "0 3 0 1 2\n0 3 1 3 2\n"),
+          "2 triangles"}},
+        {"overwritten.ply",
+         {asciiPly(kPlyFaces + "element face 1\nproperty list uchar int vertex_indices\n",
+                   "0\n3 1 3 2\n3 0 1 2\n"),
+          "2 triangles"}},
+    };
+    for (const auto& [name, file] : files) {
+        SCOPED_TRACE(name);
+        writeBytes(dir / name, file.first);
+        const Outcome o = loadIsolated((dir / name).string());
+        EXPECT_EQ(o.kind, Outcome::Loaded) << kindName(o.kind) << ": " << o.detail;
+        EXPECT_EQ(o.detail, file.second);
+    }
 }
 
 TEST(MeshHostile, AbsurdCounts) {

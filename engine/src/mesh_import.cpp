@@ -18,6 +18,7 @@
 #include <fstream>
 #include <numeric>
 #include <sstream>
+#include <string_view>
 #include <vector>
 
 #include <glm/geometric.hpp>
@@ -195,30 +196,288 @@ bool parseCount(const std::string& token, uint64_t& value) {
     return errno == 0;
 }
 
-uint64_t plyTypeSize(const std::string& t) {
-    if (t == "char" || t == "uchar" || t == "int8" || t == "uint8") return 1;
-    if (t == "short" || t == "ushort" || t == "int16" || t == "uint16") return 2;
-    if (t == "double" || t == "float64") return 8;
-    return 4; // int, uint, float, int32, uint32, float32 (unknown types: assimp decides)
+// A PLY value type as assimp 5.2 reads it: its size in bytes (0 for a type assimp does not know)
+// and how it reads as a number.
+struct PlyType {
+    uint64_t size = 0;
+    bool isSigned = false, isFloat = false;
+};
+
+PlyType plyType(const std::string& t) {
+    if (t == "char" || t == "int8") return {1, true, false};
+    if (t == "uchar" || t == "uint8") return {1, false, false};
+    if (t == "short" || t == "int16") return {2, true, false};
+    if (t == "ushort" || t == "uint16") return {2, false, false};
+    if (t == "int" || t == "int32") return {4, true, false};
+    if (t == "uint" || t == "uint32") return {4, false, false};
+    if (t == "float" || t == "float32") return {4, true, true};
+    if (t == "double" || t == "float64" || t == "double64") return {8, true, true};
+    return {};
+}
+
+struct PlyProperty {
+    std::string name;
+    bool list = false;
+    PlyType count, type; // a list's count type and entry type; a scalar's type
+};
+
+struct PlyElement {
+    std::string name;
+    uint64_t count = 0, ascii = 0, binary = 0; // as declared; the least bytes per element
+    std::vector<PlyProperty> properties;       // those assimp reads (when the header is plain)
+};
+
+enum class PlyFormat { Unknown, Ascii, LittleEndian, BigEndian };
+
+// PLY bodies. assimp 5.2 keeps a face of 0 vertex indices (an ASCII face line "0", a binary list
+// of count 0) and its triangulation then fails an assertion, which Debian's build keeps: abort().
+// (Faces of 1 or 2 indices are fine: dropped as points and lines.) So checkPlyFaces reads the
+// body as assimp does (PlyParser.cpp and PlyLoader.cpp, checked against Debian's 5.2.5) up to
+// the last face:
+// - Faces are the instances of the elements named "face"; a face's vertex indices are its last
+//   list property named vertex_index or vertex_indices. Each further "face" element overwrites
+//   the faces from the first one on; one with more faces than the first writes past assimp's
+//   array of them, so that is an error too.
+// - An element of another name than vertex, face, tristrips, edge and material counts as many
+//   instances as the number its name starts with (mostly 0), whatever the header says.
+// - ASCII: an instance is one line, as PlyLines cuts them; a count is read as strtoul10 or
+//   strtol10 read it, so one that is no number reads as 0.
+// - Binary: the values follow one another from the end of the end_header line, one byte further
+//   if that byte is '\n' (assimp skips it, even when it is data).
+// What the walk does not follow it leaves to assimp: a header assimp could read otherwise (see
+// checkPly), "tristrips" elements, texture coordinates without vertex indices, floating-point
+// counts (and in ASCII, floating-point values before the indices), and bodies that end early.
+
+// The lines of an ASCII PLY body as assimp's IOStreamBuffer::getNextLine cuts them: a line ends
+// at \r, \n, \0 or \f; a line end at the start of a line is skipped up to the next \n; at the end
+// of the file the last line is read again. (Its 1 MiB blocks matter only for runs of line ends
+// across a block boundary.)
+class PlyLines {
+  public:
+    PlyLines(std::string_view bytes, size_t at) : bytes_(bytes), at_(at) {}
+
+    enum Step { Next, Again, Lost };
+    // Moves to the next line: a new one, the last one again (at the end of the file), or Lost
+    // where assimp would go on in bytes past the file (or in what the header left in its buffer).
+    Step next() {
+        const size_t n = bytes_.size();
+        if (at_ < n && lineEnd(bytes_[at_])) {
+            while (at_ < n && bytes_[at_] != '\n') ++at_;
+            if (at_ == n) return Lost;
+            ++at_;
+        }
+        if (at_ == n) return begin_ < n ? Again : Lost;
+        begin_ = at_;
+        while (at_ < n && !lineEnd(bytes_[at_])) ++at_;
+        end_ = at_;
+        terminated_ = at_ < n;
+        if (terminated_) ++at_;
+        return Next;
+    }
+    const char* begin() const { return bytes_.data() + begin_; }
+    const char* end() const { return bytes_.data() + end_; }
+    // assimp ends the line in its buffer with '\n'; after the last line of a file that does not
+    // end in a line end, its buffer holds stale bytes instead.
+    bool terminated() const { return terminated_; }
+
+  private:
+    static bool lineEnd(char c) { return c == '\r' || c == '\n' || c == '\0' || c == '\f'; }
+    std::string_view bytes_;
+    size_t at_, begin_ = SIZE_MAX, end_ = 0;
+    bool terminated_ = false;
+};
+
+enum class FaceIndices { Some, None, Unknown };
+
+// How many vertex indices assimp reads for the face on the current line, from properties[index]
+// (a list with an integer count), when every property before it is an integer or a list of
+// integers: none, some, or unknown where that depends on assimp's buffer past the line.
+FaceIndices asciiFace(const PlyLines& line, const std::vector<PlyProperty>& properties,
+                      size_t index) {
+    const char *p = line.begin(), *const end = line.end();
+    const auto spaces = [&] {
+        while (p < end && (*p == ' ' || *p == '\t')) ++p;
+    };
+    // strtoul10 or strtol10: the digits at p (none: 0), after a sign for signed types, mod 2^32.
+    const auto integer = [&](const PlyType& t) {
+        const bool negative = t.isSigned && p < end && *p == '-';
+        if (t.isSigned && p < end && (*p == '-' || *p == '+')) ++p;
+        uint32_t value = 0;
+        for (; p < end && unsigned(*p - '0') <= 9; ++p) value = value * 10 + uint32_t(*p - '0');
+        return negative ? 0u - value : value;
+    };
+    // At the end of the line a property fails and holds one value; so do all after it.
+    const auto lineEnded = [&] {
+        return line.terminated() ? FaceIndices::Some : FaceIndices::Unknown;
+    };
+    for (size_t k = 0;; ++k) {
+        const PlyProperty& property = properties[k];
+        spaces();
+        if (p == end) return lineEnded();
+        uint32_t count = integer(property.list ? property.count : property.type);
+        if (k == index) {
+            if (p == end && !line.terminated()) return FaceIndices::Unknown; // more digits?
+            return count == 0 ? FaceIndices::None : FaceIndices::Some;
+        }
+        for (; property.list && count > 0; --count) {
+            spaces();
+            if (p == end) return lineEnded();
+            const char* before = p;
+            integer(property.type);
+            if (p == before) break; // not a number: assimp reads nothing here, again and again
+        }
+        // After a property assimp skips spaces and line ends: here, past the line.
+        spaces();
+        if (p == end) return FaceIndices::Unknown;
+    }
+}
+
+// A binary count of type t (an integer type) at p; signed types widen with their sign, as in
+// assimp.
+uint32_t binaryCount(const char* p, const PlyType& t, bool bigEndian) {
+    uint32_t value = 0;
+    for (uint64_t i = 0; i < t.size; ++i)
+        value = value << 8 | uint8_t(p[bigEndian ? i : t.size - 1 - i]);
+    if (t.isSigned && t.size < 4 && (value >> (8 * t.size - 1)) != 0) value |= ~0u << (8 * t.size);
+    return value;
+}
+
+// Rejects a body with a face of 0 vertex indices, or a later "face" element longer than the
+// first (see above). `body` is where assimp goes on after the header: in ASCII, where its next
+// line starts; in binary, the first value.
+void checkPlyFaces(const std::string& path, std::string_view file, size_t body, PlyFormat format,
+                   const std::vector<PlyElement>& elements) {
+    constexpr size_t kNone = SIZE_MAX;
+    const bool ascii = format == PlyFormat::Ascii;
+    // assimp's count of every element, the vertex-index list of each face element, the last of
+    // those elements, and the number of faces the first one makes room for.
+    std::vector<uint32_t> counts(elements.size(), 0);
+    std::vector<size_t> indices(elements.size(), kNone);
+    size_t last = kNone;
+    uint32_t faces = 0;
+    for (size_t e = 0; e < elements.size(); ++e) {
+        const PlyElement& element = elements[e];
+        static const char* kKnown[] = {"vertex", "face", "tristrips", "edge", "material"};
+        if (std::any_of(std::begin(kKnown), std::end(kKnown),
+                        [&](const char* k) { return element.name == k; })) {
+            counts[e] = uint32_t(element.count);
+        } else {
+            for (const char c : element.name) {
+                if (unsigned(c - '0') > 9) break;
+                counts[e] = counts[e] * 10 + uint32_t(c - '0');
+            }
+        }
+        if (counts[e] == 0) continue; // no instances: assimp leaves its faces alone
+        size_t index = kNone;
+        bool lists = false, texcoords = false;
+        for (size_t k = 0; k < element.properties.size(); ++k) {
+            const PlyProperty& property = element.properties[k];
+            if (!property.list) continue;
+            lists = true;
+            if (property.name == "vertex_index" || property.name == "vertex_indices") index = k;
+            texcoords |= property.name == "texcoord";
+        }
+        if (element.name == "tristrips" && lists) return; // triangles for all faces: not followed
+        if (element.name != "face" || (index == kNone && !texcoords)) continue; // no faces
+        if (index == kNone) return; // texture coordinates for faces without indices: not followed
+        if (last == kNone) {
+            faces = counts[e];
+        } else if (counts[e] > faces) {
+            throw Error(path + ": expected no more faces in a later 'face' element than the " +
+                        "first one's " + std::to_string(faces) + ", found " +
+                        std::to_string(counts[e]));
+        }
+        last = e;
+        indices[e] = index;
+        // The walk reads counts as integers only, and in ASCII the values before them too.
+        const auto isFloat = [](const PlyProperty& p) {
+            return p.list ? p.count.isFloat || p.type.isFloat : p.type.isFloat;
+        };
+        if (element.properties[index].count.isFloat) return;
+        if (ascii &&
+            std::any_of(element.properties.begin(), element.properties.begin() + index, isFloat))
+            return;
+    }
+    if (last == kNone) return;
+
+    const auto fail = [&](uint64_t face) {
+        throw Error(path + ": expected faces of 1 or more vertices, found one of 0 in face " +
+                    std::to_string(face));
+    };
+    PlyLines lines(file, body);
+    uint64_t at = body;    // binary: the next value
+    uint64_t zero = kNone; // a face of 0 indices of an earlier "face" element
+    for (size_t e = 0; e <= last; ++e) {
+        const std::vector<PlyProperty>& properties = elements[e].properties;
+        const size_t index = indices[e];
+        if (index != kNone && zero < counts[e]) zero = kNone; // overwritten
+        if (e == last && zero != kNone) fail(zero);
+        if (!ascii && index == kNone &&
+            std::none_of(properties.begin(), properties.end(),
+                         [](const PlyProperty& p) { return p.list; })) {
+            // Fixed-size instances: skipped at once.
+            uint64_t size = 0;
+            for (const PlyProperty& p : properties) size += p.type.size;
+            if (size > 0 && counts[e] > (file.size() - at) / size) return; // assimp reports it
+            at += counts[e] * size;
+            continue;
+        }
+        for (uint32_t i = 0; i < counts[e]; ++i) {
+            bool none = false;  // this instance is a face of 0 indices
+            bool again = false; // ASCII, at the end of the file: this line read again
+            if (ascii) {
+                const PlyLines::Step step = lines.next();
+                if (step == PlyLines::Lost) return;
+                again = step == PlyLines::Again;
+                if (index != kNone) {
+                    const FaceIndices face = asciiFace(lines, properties, index);
+                    if (face == FaceIndices::Unknown) return;
+                    none = face == FaceIndices::None;
+                }
+            } else {
+                for (size_t k = 0; k < properties.size(); ++k) {
+                    const PlyProperty& p = properties[k];
+                    const uint64_t left = file.size() - at;
+                    if (!p.list) {
+                        if (p.type.size > left) return; // the body ends early: assimp reports it
+                        at += p.type.size;
+                        continue;
+                    }
+                    if (p.count.isFloat || p.count.size > left) return;
+                    const uint32_t n =
+                        binaryCount(file.data() + at, p.count, format == PlyFormat::BigEndian);
+                    at += p.count.size;
+                    if (n > (left - p.count.size) / p.type.size) return;
+                    at += n * p.type.size;
+                    none |= k == index && n == 0;
+                }
+            }
+            if (none && e == last) fail(i);
+            if (none && again) i = counts[e] - 1; // the element's last face reads this line too
+            if (none && (zero == kNone || i > zero)) zero = i;
+            if (again) break; // and so does the rest of the element
+        }
+    }
 }
 
 // PLY: the header must end in end_header (within the first MiB), and the elements it declares
 // must fit in the rest of the file: in ASCII every value takes a digit and a separator, in
-// binary every scalar property its size and every list at least its count.
-void checkPly(const std::string& path, std::istream& file, uint64_t size) {
+// binary every scalar property its size and every list at least its count. Then, when the
+// header is plain enough that assimp reads the same elements and properties from it (lines end
+// in \n or \r\n, no \0, \f or \v bytes, "format" on the second line, every property line right
+// after its element line, its properties or comments, every type known, counts below 2^32, no
+// "TextureFile" element), checkPlyFaces reads the body.
+void checkPly(const std::string& path, std::string_view file) {
     constexpr uint64_t kMaxHeader = 1 << 20;
-    std::string head(size_t(std::min(size, kMaxHeader)), '\0');
-    file.read(head.data(), std::streamsize(head.size()));
-    head.resize(size_t(file.gcount()));
-    std::istringstream in(head);
+    const uint64_t size = file.size();
+    const std::string_view head = file.substr(0, kMaxHeader);
+    std::istringstream in{std::string(head)};
     std::string line;
-    uint64_t at = 0;
-    bool ascii = true, first = true;
-    struct Element {
-        std::string name;
-        uint64_t count = 0, ascii = 0, binary = 0;
-    };
-    std::vector<Element> elements;
+    uint64_t at = 0, lineNumber = 0;
+    bool ascii = true, first = true, crlf = false;
+    bool plain = true, inElement = false; // see above; assimp's element takes property lines
+    PlyFormat format = PlyFormat::Unknown;
+    std::vector<PlyElement> elements;
     for (;;) {
         if (!std::getline(in, line) || in.eof()) { // a line must end in a newline
             if (first) return;                     // not a PLY header: assimp decides
@@ -226,7 +485,9 @@ void checkPly(const std::string& path, std::istream& file, uint64_t size) {
                         (size > kMaxHeader ? "none in the first MiB" : "the end of the file"));
         }
         at += line.size() + 1;
-        if (!line.empty() && line.back() == '\r') line.pop_back();
+        ++lineNumber;
+        crlf = !line.empty() && line.back() == '\r';
+        if (crlf) line.pop_back();
         std::istringstream words(line);
         std::string word;
         words >> word;
@@ -235,29 +496,57 @@ void checkPly(const std::string& path, std::istream& file, uint64_t size) {
             continue;
         }
         if (word == "end_header") break;
+        // assimp ends an element's property lines at the first line that is neither a property
+        // nor a comment.
+        if (word != "property" && word != "comment") inElement = word == "element";
         if (word == "format") {
             std::string f;
             words >> f;
             ascii = f == "ascii";
+            if (lineNumber == 2) { // assimp reads the format from the second line only
+                format = f == "ascii"                  ? PlyFormat::Ascii
+                         : f == "binary_little_endian" ? PlyFormat::LittleEndian
+                         : f == "binary_big_endian"    ? PlyFormat::BigEndian
+                                                       : PlyFormat::Unknown;
+            }
         } else if (word == "element") {
-            Element e;
+            PlyElement e;
             std::string count;
             words >> e.name >> count;
             if (!parseCount(count, e.count)) // assimp's reader would read on forever
                 throw Error(path + ": expected an element count in the PLY header, found '" +
                             count.substr(0, 20) + "'");
+            plain &= e.count <= UINT32_MAX && e.name != "TextureFile";
             elements.push_back(e);
         } else if (word == "property" && !elements.empty()) {
+            PlyProperty property;
             std::string type;
             words >> type;
-            if (type == "list") words >> type; // the count's type
+            if (type == "list") {
+                property.list = true;
+                words >> type;
+                property.count = plyType(type);
+                std::string entries;
+                words >> entries;
+                property.type = plyType(entries);
+            } else {
+                property.type = plyType(type);
+            }
+            words >> property.name;
+            // The least bytes: a scalar's size, or a list's count's (unknown types: 4).
+            const PlyType& least = property.list ? property.count : property.type;
             elements.back().ascii += 2;
-            elements.back().binary += plyTypeSize(type);
+            elements.back().binary += least.size > 0 ? least.size : 4;
+            plain &= inElement && !property.name.empty() && property.type.size > 0 &&
+                     (!property.list || property.count.size > 0);
+            elements.back().properties.push_back(property);
+        } else if (word == "property") {
+            plain = false; // a property before any element: assimp skips it
         }
     }
     const uint64_t body = size > at ? size - at : 0;
     uint64_t need = 0;
-    for (const Element& e : elements) {
+    for (const PlyElement& e : elements) {
         const uint64_t per = ascii ? e.ascii : e.binary;
         // ASCII: the last value of the file needs no separator.
         const uint64_t room = body - std::min(need, body) + (ascii ? 1 : 0);
@@ -266,6 +555,19 @@ void checkPly(const std::string& path, std::istream& file, uint64_t size) {
         }
         need += e.count * per;
     }
+
+    for (size_t i = 0; i < at; ++i) {
+        const char c = head[i];
+        plain &= c != '\0' && c != '\f' && c != '\v' &&
+                 (c != '\r' || (i + 1 < at && head[i + 1] == '\n'));
+    }
+    if (!plain || format == PlyFormat::Unknown) return;
+    // Where assimp goes on: just past the first line end of the end_header line (\r of \r\n);
+    // in binary, past one '\n' more if there is one.
+    const size_t next = size_t(at) - (crlf ? 1 : 0);
+    const size_t start =
+        format == PlyFormat::Ascii ? next : next + (next < size && file[next] == '\n');
+    checkPlyFaces(path, file, start, format, elements);
 }
 
 // OFF: "[C|N|CN|ST]OFF", then vertex, face (and edge) counts, the vertices one per line, then per
@@ -345,7 +647,10 @@ void checkBeforeAssimp(const std::string& path) {
     const uint64_t size = std::filesystem::file_size(path, ec);
     if (!in || ec) return; // assimp reports it
     // (Not for .stl: a binary STL's 80-byte header is free text, and assimp reads it as STL.)
-    if (ext != ".stl" && looksLikePly(in)) return checkPly(path, in, size);
+    if (ext != ".stl" && looksLikePly(in)) {
+        const text::FileBytes bytes(path);
+        return checkPly(path, bytes.view());
+    }
     if (ext == ".off") checkOff(path, in, size);
     if (ext == ".dae") checkCollada(path, in, size);
 }
