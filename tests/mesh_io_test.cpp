@@ -1349,6 +1349,44 @@ TEST(MeshHostile, EveryModelOfTheMainFormatsLoadsOrFails) {
     EXPECT_GT(loaded, 50);
 }
 
+TEST(MeshHostile, FuzzCorpusLoadsOrFails) {
+    // fuzz_mesh's seeds (tests/fuzz/corpus/mesh; the first byte of each picks the extension, as
+    // in fuzz_mesh.cpp) load or are a gz::Error naming the file, in time, as fuzz_mesh wants
+    // them (off_huge_counts is one passing on assimp's std::bad_alloc under the memory cap
+    // here). The reproducers of fixed findings among them, named for the hang, crash, abort or
+    // overflow they were, are errors of Gz's own checks.
+    const fs::path corpus = fs::path(GZ_TEST_DATA_DIR).parent_path() / "fuzz/corpus/mesh";
+    static const char* kExtensions[] = {".obj",  ".ply", ".stl", ".off",
+                                        ".gltf", ".glb", ".dae", ".tris"};
+    TempDir dir;
+    int seeds = 0, reproducers = 0;
+    for (const auto& e : fs::directory_iterator(corpus)) {
+        const std::string bytes = readBytes(e.path()), name = e.path().filename().string();
+        if (bytes.empty()) continue;
+        const fs::path file = dir / (name + kExtensions[uint8_t(bytes[0]) % 8]);
+        writeBytes(file, bytes.substr(1));
+        ++seeds;
+        bool reproducer = false;
+        for (const char* kind : {"_hang_", "_segv_", "_abort_", "_overflow_"})
+            reproducer |= name.find(kind) != std::string::npos;
+        if (reproducer) {
+            ++reproducers;
+            expectRejected(file);
+        } else {
+            SCOPED_TRACE(file.string());
+            const Outcome o = loadIsolated(file.string());
+            EXPECT_TRUE(o.kind == Outcome::Loaded || o.kind == Outcome::GzError)
+                << "got " << kindName(o.kind) << ": " << o.detail;
+            EXPECT_LT(o.seconds, kTimeLimit);
+            if (o.kind == Outcome::GzError) {
+                EXPECT_EQ(o.detail.rfind(file.string() + ":", 0), 0u) << o.detail;
+            }
+        }
+    }
+    EXPECT_GE(seeds, 20);
+    EXPECT_GE(reproducers, 7);
+}
+
 // --- 5. image files -----------------------------------------------------------------------------
 
 const float kValues[6] = {-0.5f, 0.f, 0.25f, 0.5f, 1.f, 1.5f};
