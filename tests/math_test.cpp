@@ -45,21 +45,21 @@ TEST(KernelMath, Log2WithinItsBound) {
 }
 
 TEST(KernelMath, Exp2WithinItsBound) {
-    // The series' 1.8e-7 relative, plus the rounding of its terms and of the product.
+    // The series' 1e-8 relative, plus the rounding of its terms and of the product.
     double worst = 0;
     for (int i = 0; i <= 1 << 20; ++i) {
         const float y = -126.f * float(i) / float(1 << 20);
         const double want = std::exp2(double(y)), got = exp2NonPositive<Scalar>(y);
-        ASSERT_LE(std::abs(got - want), 3e-7 * want) << "y = " << y;
+        ASSERT_LE(std::abs(got - want), 2e-7 * want) << "y = " << y;
         worst = std::max(worst, std::abs(got - want) / want);
     }
-    std::printf("exp2: worst relative error %.3g (bound 3e-7)\n", worst);
+    std::printf("exp2: worst relative error %.3g (bound 2e-7)\n", worst);
 }
 
 TEST(KernelMath, PowWithinItsBound) {
-    // x^s = 2^(s log2 x): exp2's 3e-7 relative, plus ln2 times the absolute error of y = s log2 x
-    // (s times log2's, and y's own rounding to float): 3e-7 + ln2 (2e-7 s + 2^-22 |y|).
-    // Results below FLT_MIN clamp to it.
+    // x^s = 2^(s log2 x): exp2's 2e-7 relative (3e-7 allowed), plus ln2 times the absolute error of
+    // y = s log2 x (s times log2's, and y's own rounding to float): 3e-7 + ln2 (2e-7 s + 2^-22
+    // |y|). Results below FLT_MIN clamp to it.
     for (const float s : {0.5f, 1.f, 3.f, 12.f, 50.f, 128.f, 1000.f}) {
         double worst = 0;
         for (const float x : sweep(1e-30f, 1.f, 4099)) {
@@ -79,6 +79,20 @@ TEST(KernelMath, PowWithinItsBound) {
     }
     EXPECT_EQ(powNonNegative<Scalar>(0.f, 0.f, 1.f), 1.f); // 0^0 = 1, as std::pow
     EXPECT_EQ(powNonNegative<Scalar>(1.f, 12.f, 0.f), 1.f);
+}
+
+// What ShadeParams derives once per draw.
+TEST(KernelMath, ShadeParamsDerivedOnce) {
+    const LightK positive{0, 1, 0, 0.3f, 0.3f, 0.3f, 0.6f, 0, 0.6f};
+    LightK negative = positive;
+    negative.ksG = -0.1f;
+    const LightK both[2] = {positive, negative};
+    EXPECT_TRUE(ShadeParams(both, 1, 0.1f, 3.f).nonNegativeLights);
+    EXPECT_FALSE(ShadeParams(both, 2, 0.1f, 3.f).nonNegativeLights);
+    EXPECT_TRUE(ShadeParams(nullptr, 0, 0.1f, 3.f).nonNegativeLights);
+    EXPECT_EQ(ShadeParams(both, 1, 0.1f, 0.f).specularCut, INFINITY); // x^0 = 0^0 = 1
+    for (const float s : {0.5f, 1.f, 12.f, 128.f})
+        EXPECT_EQ(ShadeParams(both, 1, 0.1f, s).specularCut, float(std::exp2(-25.0 / s))) << s;
 }
 
 // The lighting drops x^s below 2^-25 (ShadeParams::specularCut) and nothing larger. One light

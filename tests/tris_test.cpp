@@ -137,6 +137,18 @@ TEST(TrisErrors, LinesAndVerticesAreCountedAcrossChunks) {
         "bad.tris:" + std::to_string(1 + std::count(two.begin(), two.begin() + long(first), '\n')) +
             ": ",
         "expected a finite number for z of vertex 8, found 'nan'");
+    // Two on neighbouring lines: in neighbouring chunks of one window at the small chunk
+    // sizes, which then fail in parallel; the earlier chunk's is the error.
+    std::string near = messyFile(40);
+    near.replace(near.find(" 31.3 ") + 1, 4, "31?3");
+    near.replace(near.find(" 30.9 ") + 1, 4, "30?9");
+    const size_t nearFirst = near.find(" 30?9 ") + 1;
+    expectTrisError(
+        near,
+        "bad.tris:" +
+            std::to_string(1 + std::count(near.begin(), near.begin() + long(nearFirst), '\n')) +
+            ": ",
+        "expected a number for a of vertex 31, found '30?9'");
 }
 
 // Windows are announced before they are read and after they are parsed, in file order, and
@@ -298,16 +310,25 @@ TEST(TrisText, ParseNumber) {
 // correctly rounded float), bit for bit, including halfway cases and the edges of the range.
 TEST(TrisText, ParseNumberRoundsLikeFromChars) {
     std::mt19937_64 rng(7);
+    // from_chars is the oracle: with parseNumber's one extension, a '+' that no sign follows.
     const auto check = [](const std::string& token) {
+        std::string_view t = token;
+        if (t.size() > 1 && t[0] == '+' && t[1] != '-' && t[1] != '+') t.remove_prefix(1);
         float want = 0;
-        const auto [ptr, ec] = std::from_chars(token.data(), token.data() + token.size(), want);
-        if (ec != std::errc() || ptr != token.data() + token.size() || !std::isfinite(want)) return;
+        const auto [ptr, ec] = std::from_chars(t.data(), t.data() + t.size(), want);
         float got = 0;
-        ASSERT_EQ(text::parseNumber(token, got), text::NumberStatus::Ok) << token;
+        const text::NumberStatus status = text::parseNumber(token, got);
+        if (ptr != t.data() + t.size() || ec == std::errc::invalid_argument) {
+            ASSERT_EQ(status, text::NumberStatus::NotANumber) << token;
+            return;
+        }
+        if (ec != std::errc() || !std::isfinite(want)) return; // out of range: ParseNumber test
+        ASSERT_EQ(status, text::NumberStatus::Ok) << token;
         ASSERT_EQ(std::bit_cast<uint32_t>(got), std::bit_cast<uint32_t>(want)) << token;
     };
     // Ties between two floats (2^24 + odd, and scaled down by powers of ten), FLT_MAX/MIN
-    // neighbours, zeros.
+    // neighbours, zeros, the edges of the fast path (19 digits, 2^53, 10^22, 3-digit exponents)
+    // and shapes it must not accept.
     for (const char* t : {"16777217",
                           "16777219",
                           "33554434",
@@ -322,25 +343,57 @@ TEST(TrisText, ParseNumberRoundsLikeFromChars) {
                           "1e-45",
                           "0",
                           "-0",
+                          "+0",
                           "0.0e5",
                           "-0.000",
                           "9007199254740993",
                           "9007199254740993e-10",
                           "1e22",
                           "1e-22",
-                          "1e23"})
+                          "1e23",
+                          "1234567890123456789",
+                          "12345678901234567890",
+                          "1e0001",
+                          "1e001",
+                          "5.",
+                          "+5.",
+                          "-.5",
+                          "+.5",
+                          ".",
+                          "+",
+                          "-",
+                          "1e",
+                          "5e+",
+                          "1e-",
+                          "1.2.3",
+                          "1..2",
+                          "--1",
+                          "+-1",
+                          "1e+-2",
+                          "e5",
+                          ".e1",
+                          "1 ",
+                          " 1",
+                          "0x10",
+                          "1f",
+                          "nan",
+                          "inf"})
         check(t);
     for (int i = 0; i < 200000; ++i) {
-        std::string t = rng() % 4 == 0 ? "-" : "";
+        const int sign = int(rng() % 6);
+        std::string t = sign == 0 ? "-" : sign == 1 ? "+" : "";
         const int digits = 1 + int(rng() % 20);
-        const int point = int(rng() % (digits + 2)) - 1; // -1: no point
+        const int point = int(rng() % (digits + 2)) - 1; // -1: no point; digits: trailing point
         for (int d = 0; d < digits; ++d) {
             if (d == point) t += '.';
             t += char('0' + rng() % 10);
         }
+        if (point == digits) t += '.';
         if (rng() % 3 == 0) {
-            t += 'e';
-            t += std::to_string(int(rng() % 61) - 30);
+            t += rng() % 2 ? 'e' : 'E';
+            const int e = int(rng() % 61) - 30;
+            if (e >= 0 && rng() % 2) t += '+';
+            t += std::to_string(e);
         }
         check(t);
         // Halfway cases: an odd multiple of half a float ulp, written out exactly.

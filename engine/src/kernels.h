@@ -3,7 +3,8 @@
 // The kernels (shade.inl, vertex.inl, raster.inl) are templates over a lane type; every
 // kernels_<isa>.cpp instantiates them at two widths (Wide and Scalar) for one ISA level. The
 // structs here are plain data with raw pointers only: they are shared by both ISA builds, so
-// they carry no inline code that could be merged between them.
+// they carry no inline code that could be merged between them (ShadeParams' one constructor
+// with code is defined in dispatch.cpp, outside the ISA builds).
 #pragma once
 
 #include <gz/backend.h>

@@ -67,9 +67,9 @@ template <class L> inline typename L::F log2Positive(typename L::F x) {
 }
 
 // 2^y for y in [-126, 0] (clamped to it): y = n + f, n = round(y), |f| <= 1/2; 2^f by its
-// Taylor series to f^6 (truncation below 1.8e-7 relative: ln2^7/7! 2^-7 / 2^-1/2), evaluated by
-// Estrin's scheme (three FMAs deep instead of seven), 2^n from the exponent bits. Relative error
-// below 3e-7 with rounding.
+// Taylor series to f^7 (truncation below 1e-8 relative), evaluated by Estrin's scheme (three
+// FMAs deep instead of seven), 2^n from the exponent bits. Relative error below 2e-7 with
+// rounding.
 template <class L> inline typename L::F exp2NonPositive(typename L::F y) {
     using F = typename L::F;
     using I = typename L::I;
@@ -81,9 +81,9 @@ template <class L> inline typename L::F exp2NonPositive(typename L::F y) {
     F f4 = f2 * f2;
     F p01 = L::madd(f, F(6.9314718e-1f), F(1.f));           // ln2, 1
     F p23 = L::madd(f, F(5.5504109e-2f), F(2.4022651e-1f)); // ln2^3/3!, ln2^2/2!
-    F p46 = L::madd(f, F(1.3333558e-3f), F(9.6181291e-3f)); // ln2^5/5!, ln2^4/4!
-    p46 = L::madd(f2, F(1.5403530e-4f), p46);               // ln2^6/6!
-    F p = L::madd(f4, p46, L::madd(f2, p23, p01));
+    F p45 = L::madd(f, F(1.3333558e-3f), F(9.6181291e-3f)); // ln2^5/5!, ln2^4/4!
+    F p67 = L::madd(f, F(1.5252734e-5f), F(1.5403530e-4f)); // ln2^7/7!, ln2^6/6!
+    F p = L::madd(f4, L::madd(f2, p67, p45), L::madd(f2, p23, p01));
     F scale = L::asFloat(L::shiftLeft(L::truncToInt(n) + I(127), 23));
     return p * scale;
 }

@@ -14,7 +14,6 @@
 #include <memory>
 
 #include <tbb/parallel_for.h>
-#include <tbb/parallel_invoke.h>
 
 #include <fcntl.h>
 #include <sys/mman.h>
@@ -116,24 +115,28 @@ FileBytes::FileBytes(const std::string& path) {
     if (!map_) data_ = readFile(path); // pipes, empty files, or mmap refused: read it
 }
 
-void FileBytes::release(size_t begin, size_t end) {
-    // Whole pages inside [begin, end) only; they are file-backed, so dropping them loses nothing
-    // (a later read maps them again from the page cache).
+void FileBytes::release(size_t bytes) {
+    // Whole pages before `bytes` only; they are file-backed, so dropping them loses nothing (a
+    // later read maps them again from the page cache).
     const size_t page = size_t(sysconf(_SC_PAGESIZE));
-    begin = (begin + page - 1) / page * page;
-    end = std::min(end, size_) / page * page;
-    if (map_ && end > begin)
-        ::madvise(static_cast<char*>(map_) + begin, end - begin, MADV_DONTNEED);
+    const size_t end = std::min(bytes, size_) / page * page;
+    if (map_ && end > released_)
+        ::madvise(static_cast<char*>(map_) + released_, end - released_, MADV_DONTNEED);
+    released_ = std::max(released_, end);
 }
 
 void FileBytes::populate(size_t begin, size_t end) {
     // One system call maps the range (instead of a page fault per few pages); kernels before
     // 5.14 refuse MADV_POPULATE_READ, and then the pages fault in as they are read.
+#ifdef MADV_POPULATE_READ
     const size_t page = size_t(sysconf(_SC_PAGESIZE));
     begin = begin / page * page;
     end = std::min(end, size_);
     if (map_ && end > begin)
         ::madvise(static_cast<char*>(map_) + begin, end - begin, MADV_POPULATE_READ);
+#else
+    (void)begin, (void)end;
+#endif
 }
 
 FileBytes::~FileBytes() {
@@ -146,8 +149,8 @@ namespace {
 // most 19 digits. With the digits as an integer m < 2^53 and a power of ten 10^e, |e| <= 22,
 // both exact doubles, one multiplication or division rounds m * 10^e correctly to double
 // (Clinger's fast path); rounding that double to float is then correct too unless it lies
-// exactly halfway between two floats, or outside the normal float range. Returns false for
-// all of those and for any other syntax: then from_chars decides.
+// exactly halfway between two floats (the result is inside the normal float range). Returns
+// false for those and for any other syntax: then from_chars decides.
 bool parseSimpleDecimal(std::string_view token, float& value) {
     static constexpr double kPow10[23] = {1e0,  1e1,  1e2,  1e3,  1e4,  1e5,  1e6,  1e7,
                                           1e8,  1e9,  1e10, 1e11, 1e12, 1e13, 1e14, 1e15,
@@ -176,9 +179,7 @@ bool parseSimpleDecimal(std::string_view token, float& value) {
     if (p != end || m > (uint64_t(1) << 53) || exponent < -22 || exponent > 22) return false;
     double d = double(m);
     d = exponent < 0 ? d / kPow10[-exponent] : d * kPow10[exponent];
-    if (d != 0 && !(d >= double(std::numeric_limits<float>::min()) &&
-                    d <= double(std::numeric_limits<float>::max())))
-        return false;
+    // 0 or in [1e-22, 2^53 1e22]: inside the normal float range, so only ties remain.
     uint64_t bits;
     std::memcpy(&bits, &d, sizeof bits);
     constexpr uint64_t kDropped = (uint64_t(1) << 29) - 1;      // double bits a float does not keep
@@ -297,8 +298,7 @@ struct Chunk {
     size_t begin = 0, end = 0;
     uint64_t tokens = 0, newlines = 0;      // pass 1
     uint64_t firstToken = 0, firstLine = 0; // prefix sums (lines 1-based)
-    bool bad = false;                       // pass 2: the chunk's first bad number
-    uint64_t badToken = 0, badLine = 0;
+    uint64_t badToken = 0, badLine = 0;     // pass 2: the chunk's first bad number
     text::NumberStatus badStatus = text::NumberStatus::Ok;
     std::string_view badText;
 };
@@ -321,15 +321,15 @@ std::vector<Chunk> splitLines(std::string_view text, size_t begin, size_t bytes)
     return chunks;
 }
 
-// v.resize(n) for a large fresh v, asking for transparent huge pages first: first touches of
-// 4 KiB pages (page faults) cost as much as parsing the numbers on a virtual machine.
-void allocate(std::vector<float>& v, size_t n) {
+// v.reserve(n) for a fresh v (address space only: pages are touched as v grows), asking for
+// transparent huge pages: first touches of 4 KiB pages (page faults) cost as much as parsing
+// the numbers on a virtual machine.
+void reserveHuge(std::vector<float>& v, size_t n) {
     v.reserve(n);
     constexpr uintptr_t kHuge = uintptr_t(2) << 20;
     const uintptr_t begin = (reinterpret_cast<uintptr_t>(v.data()) + kHuge - 1) & ~(kHuge - 1);
     const uintptr_t end = reinterpret_cast<uintptr_t>(v.data() + n) & ~(kHuge - 1);
     if (end > begin) ::madvise(reinterpret_cast<void*>(begin), end - begin, MADV_HUGEPAGE);
-    v.resize(n);
 }
 
 // Pass 1 for one chunk: its tokens and newlines. Without comments, a token starts at each word
@@ -347,9 +347,11 @@ void countTokens(std::string_view text, Chunk& c) {
     const auto word = [](char ch) {
         return !(ch == ' ' || uint8_t(uint8_t(ch) - uint8_t('\t')) <= uint8_t('\r' - '\t'));
     };
-    uint64_t tokens = n > 0 && word(p[0]), newlines = 0;
-    for (size_t i = 1; i < n; ++i) tokens += word(p[i]) & !word(p[i - 1]);
-    for (size_t i = 0; i < n; ++i) newlines += p[i] == '\n';
+    uint64_t tokens = n > 0 && word(p[0]), newlines = n > 0 && p[0] == '\n';
+    for (size_t i = 1; i < n; ++i) {
+        tokens += word(p[i]) & !word(p[i - 1]);
+        newlines += p[i] == '\n';
+    }
     c.tokens = tokens;
     c.newlines = newlines;
 }
@@ -405,50 +407,52 @@ Mesh parseTris(std::string_view text, const std::string& file, const TrisParse& 
 
     // The body in windows of kWindowChunks chunks, one after the other; in each, pass 1 counts
     // the tokens and newlines of its chunks and pass 2 parses them, so the window's pages are
-    // mapped once and then let go of. The count is not trusted with memory: the arrays are sized
-    // for as many vertices as the body can hold at most (a token takes a byte and a separator),
-    // or as the count asks if fewer, and allocated while the first window is counted.
+    // mapped once and then let go of. The count is not trusted with memory: the arrays reserve
+    // address space for as many vertices as the body can hold at most (a token takes a byte and
+    // a separator), or as the count asks if fewer, and grow window by window only by the
+    // vertices that window's tokens make.
     const size_t bodyBegin = size_t(countToken.data() + countToken.size() - text.data());
     std::vector<Chunk> chunks = splitLines(text, bodyBegin, std::max<size_t>(how.chunkBytes, 1));
     Mesh mesh;
     std::vector<float>* arrays[kFields] = {&mesh.x,  &mesh.y, &mesh.z, &mesh.nx, &mesh.ny,
                                            &mesh.nz, &mesh.r, &mesh.g, &mesh.b,  &mesh.a};
     const size_t room = size_t(std::min<uint64_t>(vertices, (text.size() - bodyBegin) / 20)) + 1;
+    for (std::vector<float>* v : arrays) reserveHuge(*v, room);
     constexpr size_t kWindowChunks = 32;
-    const auto countWindow = [&](size_t begin, size_t end) {
-        tbb::parallel_for(begin, end, [&](size_t i) { countTokens(text, chunks[i]); });
-    };
     uint64_t tokens = 0, lines = countLine;
+    size_t counted = 0; // chunks with their prefix sums
     std::atomic<size_t> firstBad = chunks.size();
-    for (size_t w = 0; w < chunks.size() && firstBad.load() == chunks.size(); w += kWindowChunks) {
-        const size_t end = std::min(chunks.size(), w + kWindowChunks);
+    while (counted < chunks.size() && firstBad.load() == chunks.size() && tokens <= wanted) {
+        const size_t w = counted, end = std::min(chunks.size(), w + kWindowChunks);
         if (how.reading) how.reading(chunks[w].begin, chunks[end - 1].end);
-        if (w == 0) {
-            tbb::parallel_invoke(
-                [&] { countWindow(w, end); },
-                [&] { tbb::parallel_for(0, kFields, [&](int k) { allocate(*arrays[k], room); }); });
-        } else {
-            countWindow(w, end);
+        tbb::parallel_for(w, end, [&](size_t i) { countTokens(text, chunks[i]); });
+        for (; counted < end; ++counted) {
+            chunks[counted].firstToken = tokens;
+            chunks[counted].firstLine = lines;
+            tokens += chunks[counted].tokens;
+            lines += chunks[counted].newlines;
         }
-        for (size_t i = w; i < end; ++i) {
-            chunks[i].firstToken = tokens;
-            chunks[i].firstLine = lines;
-            tokens += chunks[i].tokens;
-            lines += chunks[i].newlines;
-        }
+        // Room for this window's vertices (one more for a partial one): within the reserve, so
+        // the arrays do not move; only what pass 2 writes is touched.
+        const size_t grown = size_t(std::min(tokens, wanted) / kFields) + 1;
+        tbb::parallel_for(0, kFields, [&](int k) { arrays[k]->resize(grown); });
+
         // Pass 2: the numbers, each into its place (token g is field g % 10 of vertex g / 10),
         // up to the last one the count asks for. A chunk stops at its first bad number; chunks
         // after one that failed need not run, and neither do later windows.
         tbb::parallel_for(w, end, [&](size_t i) {
             Chunk& c = chunks[i];
             if (c.firstToken >= wanted || i > firstBad.load(std::memory_order_relaxed)) return;
+            const uint64_t stop = std::min(wanted, c.firstToken + c.tokens);
+            float* out[kFields];
+            for (int k = 0; k < kFields; ++k) out[k] = arrays[k]->data();
             uint64_t g = c.firstToken;
+            size_t vertex = size_t(g / kFields);
+            int field = int(g % kFields);
             forEachToken(text, c.begin, c.end, [&](std::string_view token, uint64_t line) {
-                if (g >= wanted) return false;
-                const text::NumberStatus status =
-                    text::parseNumber(token, arrays[g % kFields]->data()[g / kFields]);
+                if (g == stop) return false;
+                const text::NumberStatus status = text::parseNumber(token, out[field][vertex]);
                 if (status != text::NumberStatus::Ok) {
-                    c.bad = true;
                     c.badToken = g;
                     c.badLine = c.firstLine + line;
                     c.badStatus = status;
@@ -459,6 +463,7 @@ Mesh parseTris(std::string_view text, const std::string& file, const TrisParse& 
                     return false;
                 }
                 ++g;
+                if (++field == kFields) field = 0, ++vertex;
                 return true;
             });
         });
@@ -474,9 +479,10 @@ Mesh parseTris(std::string_view text, const std::string& file, const TrisParse& 
                             ? "expected a finite number for " + what
                             : "expected a number for " + what);
     }
+    // The chunk that holds body token `index` (< tokens), among those counted.
     const auto chunkOf = [&](uint64_t index) -> const Chunk& {
         return *std::prev(
-            std::upper_bound(chunks.begin(), chunks.end(), index,
+            std::upper_bound(chunks.begin(), chunks.begin() + long(counted), index,
                              [](uint64_t t, const Chunk& c) { return t < c.firstToken; }));
     };
     if (tokens < wanted) {
@@ -493,9 +499,7 @@ Mesh parseTris(std::string_view text, const std::string& file, const TrisParse& 
         fail(line, "expected the end of the file after " + plural(triangles, "triangle") +
                        ", found " + text::describe(extra));
     }
-    for (std::vector<float>* v : {&mesh.x, &mesh.y, &mesh.z, &mesh.nx, &mesh.ny, &mesh.nz, &mesh.r,
-                                  &mesh.g, &mesh.b, &mesh.a})
-        v->resize(size_t(vertices));
+    for (std::vector<float>* v : arrays) v->resize(size_t(vertices));
     return mesh;
 }
 
@@ -504,7 +508,7 @@ Mesh loadTris(const std::string& path) {
     // Let go of the text already parsed: memory stays near the mesh's size, not file + mesh.
     TrisParse how;
     how.reading = [&](size_t begin, size_t end) { bytes.populate(begin, end); };
-    how.parsed = [&](size_t begin, size_t end) { bytes.release(begin, end); };
+    how.parsed = [&](size_t, size_t end) { bytes.release(end); };
     return parseTris(bytes.view(), path, how);
 }
 

@@ -44,9 +44,9 @@ class FileBytes {
     ~FileBytes();
     FileBytes(const FileBytes&) = delete;
     FileBytes& operator=(const FileBytes&) = delete;
-    // Tells the kernel bytes [begin, end) are not needed now (a mapping's pages are dropped;
+    // Tells the kernel the first `bytes` are not needed now (a mapping's pages are dropped;
     // reading them again is still fine).
-    void release(size_t begin, size_t end);
+    void release(size_t bytes);
     // Tells the kernel bytes [begin, end) are about to be read (a mapping's pages are mapped).
     void populate(size_t begin, size_t end);
     std::string_view view() const {
@@ -55,7 +55,7 @@ class FileBytes {
 
   private:
     void* map_ = nullptr;
-    size_t size_ = 0;
+    size_t size_ = 0, released_ = 0;
     std::string data_;
 };
 
