@@ -1175,6 +1175,24 @@ TEST(MeshHostile, PlyLaterFaceElementWithMoreFaces) {
         << o.detail;
 }
 
+TEST(MeshHostile, PlyFacesWithTextureCoordinatesOnly) {
+    // A "face" element with a texcoord list and no vertex indices: assimp 5.2 read the indices
+    // of faces with 6 to 8 texture coordinates through a null pointer (SEGV), and rejected the
+    // others in its validation.
+    TempDir dir;
+    for (const int coords : {2, 6, 8}) {
+        std::string face = std::to_string(coords);
+        for (int k = 0; k < coords; ++k) face += " 0.5";
+        writeBytes(dir / "texcoords.ply",
+                   asciiPly("element face 1\nproperty list uchar float texcoord\n", face + "\n"));
+        const Outcome o = expectRejected(dir / "texcoords.ply");
+        EXPECT_NE(o.detail.find("expected vertex indices (vertex_indices) in the PLY 'face' "
+                                "element, found texture coordinates only"),
+                  std::string::npos)
+            << coords << ": " << o.detail;
+    }
+}
+
 TEST(MeshHostile, PlyFacesAssimpTakesStillLoad) {
     // The checks above reject only what assimp cannot take: triangles and quads (ASCII and both
     // binary byte orders), faces of 1 or 2 vertices (points and lines, dropped), empty lists

@@ -237,7 +237,8 @@ enum class PlyFormat { Unknown, Ascii, LittleEndian, BigEndian };
 // - Faces are the instances of the elements named "face"; a face's vertex indices are its last
 //   list property named vertex_index or vertex_indices. Each further "face" element overwrites
 //   the faces from the first one on; one with more faces than the first writes past assimp's
-//   array of them, so that is an error too.
+//   array of them, so that is an error too. So is a "face" element with a texcoord list but no
+//   vertex indices (assimp reads the indices of some of those faces through a null pointer).
 // - An element of another name than vertex, face, tristrips, edge and material counts as many
 //   instances as the number its name starts with (mostly 0), whatever the header says.
 // - ASCII: an instance is one line, as PlyLines cuts them; a count is read as strtoul10 or
@@ -245,8 +246,8 @@ enum class PlyFormat { Unknown, Ascii, LittleEndian, BigEndian };
 // - Binary: the values follow one another from the end of the end_header line, one byte further
 //   if that byte is '\n' (assimp skips it, even when it is data).
 // What the walk does not follow it leaves to assimp: a header assimp could read otherwise (see
-// checkPly), "tristrips" elements, texture coordinates without vertex indices, floating-point
-// counts (and in ASCII, floating-point values before the indices), and bodies that end early.
+// checkPly), "tristrips" elements, floating-point counts (and in ASCII, floating-point values
+// before the indices), and bodies that end early.
 
 // The lines of an ASCII PLY body as assimp's IOStreamBuffer::getNextLine cuts them: a line ends
 // at \r, \n, \0 or \f; a line end at the start of a line is skipped up to the next \n; at the end
@@ -379,7 +380,11 @@ void checkPlyFaces(const std::string& path, std::string_view file, size_t body, 
         }
         if (element.name == "tristrips" && lists) return; // triangles for all faces: not followed
         if (element.name != "face" || (index == kNone && !texcoords)) continue; // no faces
-        if (index == kNone) return; // texture coordinates for faces without indices: not followed
+        // Texture coordinates for faces without indices: assimp makes the faces without any,
+        // then reads them through a null pointer (or its validation rejects the faces).
+        if (index == kNone)
+            throw Error(path + ": expected vertex indices (vertex_indices) in the PLY 'face' " +
+                        "element, found texture coordinates only");
         if (last == kNone) {
             faces = counts[e];
         } else if (counts[e] > faces) {
