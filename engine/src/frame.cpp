@@ -42,13 +42,41 @@ uint32_t Frame::addState(const DrawStateK& state, const std::vector<LightK>& lig
     return uint32_t(states_.size() - 1);
 }
 
-void Frame::bin(size_t first) {
-    for (size_t i = first; i < tris_.size(); ++i) {
-        const TriSetup& t = tris_[i];
+void Frame::binPart(const std::vector<TriSetup>& part, PartBins& bins) const {
+    // A counting sort by tile: count each tile's entries, then place them in order.
+    const size_t tiles = bins_.size();
+    bins.start.assign(tiles + 1, 0);
+    const auto forTiles = [&](const TriSetup& t, auto&& f) {
         for (int ty = t.minY >> kTileOrder; ty <= t.maxY >> kTileOrder; ++ty)
             for (int tx = t.minX >> kTileOrder; tx <= t.maxX >> kTileOrder; ++tx)
-                bins_[size_t(ty) * tilesX_ + tx].push_back(uint32_t(i));
-    }
+                f(size_t(ty) * tilesX_ + tx);
+    };
+    for (const TriSetup& t : part) forTiles(t, [&](size_t tile) { ++bins.start[tile + 1]; });
+    for (size_t tile = 0; tile < tiles; ++tile) bins.start[tile + 1] += bins.start[tile];
+    bins.index.resize(bins.start[tiles]);
+    std::vector<uint32_t> next(bins.start.begin(), bins.start.end() - 1);
+    for (size_t i = 0; i < part.size(); ++i)
+        forTiles(part[i], [&](size_t tile) { bins.index[next[tile]++] = uint32_t(i); });
+}
+
+void Frame::append(const std::vector<TriSetup>* parts, const PartBins* bins, size_t count,
+                   tbb::task_arena& arena) {
+    std::vector<size_t> base(count + 1, tris_.size());
+    for (size_t p = 0; p < count; ++p) base[p + 1] = base[p] + parts[p].size();
+    tris_.resize(base[count]);
+    arena.execute([&] {
+        tbb::parallel_for(size_t(0), count, [&](size_t p) {
+            std::copy(parts[p].begin(), parts[p].end(), tris_.begin() + long(base[p]));
+        });
+        tbb::parallel_for(
+            tbb::blocked_range<size_t>(0, bins_.size(), 8),
+            [&](const tbb::blocked_range<size_t>& range) {
+                for (size_t tile = range.begin(); tile != range.end(); ++tile)
+                    for (size_t p = 0; p < count; ++p)
+                        for (uint32_t k = bins[p].start[tile]; k < bins[p].start[tile + 1]; ++k)
+                            bins_[tile].push_back(uint32_t(base[p]) + bins[p].index[k]);
+            });
+    });
 }
 
 uint64_t Frame::render(const Kernels& kernels, tbb::task_arena& arena) {

@@ -13,6 +13,8 @@
 #include <gz/image.h>
 
 #include <deque>
+#include <memory>
+#include <utility>
 #include <vector>
 
 #include <tbb/task_arena.h>
@@ -28,9 +30,18 @@ class Frame {
 
     // Registers a draw state (its lights are copied) for the triangles about to be added.
     uint32_t addState(const DrawStateK& state, const std::vector<LightK>& lights);
-    std::vector<TriSetup>& pending() { return tris_; }
-    // Bins the pending triangles from `first` on.
-    void bin(size_t first);
+    size_t pending() const { return tris_.size(); }
+
+    // Triangles set up in parallel parts, added in part order. Each part is binned by the
+    // thread that set it up (binPart, into its PartBins); append then copies the parts into
+    // the pending list and merges their bins tile by tile, both in parallel.
+    struct PartBins {
+        std::vector<uint32_t> start; // per tile, where its entries begin in `index` (and the end)
+        std::vector<uint32_t> index; // triangles of the part, by tile, in order
+    };
+    void binPart(const std::vector<TriSetup>& part, PartBins& bins) const;
+    void append(const std::vector<TriSetup>* parts, const PartBins* bins, size_t count,
+                tbb::task_arena& arena);
     // Renders every pending triangle; returns the fragments written.
     uint64_t render(const Kernels& kernels, tbb::task_arena& arena);
 
@@ -49,9 +60,20 @@ class Frame {
     const StampData& stampAt(int x, int y, int& lane, size_t& tile) const;
 
     int width_ = 0, height_ = 0, tilesX_ = 0, tilesY_ = 0;
-    std::vector<StampData> stamps_;           // tile-major, then stamp rows
+    std::vector<StampData> stamps_; // tile-major, then stamp rows
+    // Default-initializing, so growing the pending list before the parts are copied into it
+    // writes nothing.
+    template <class T> struct Uninitialized : std::allocator<T> {
+        template <class U> struct rebind { using other = Uninitialized<U>; };
+        Uninitialized() = default;
+        template <class U> Uninitialized(const Uninitialized<U>&) {}
+        template <class U> void construct(U* p) { ::new (static_cast<void*>(p)) U; }
+        template <class U, class... Args> void construct(U* p, Args&&... args) {
+            ::new (static_cast<void*>(p)) U(std::forward<Args>(args)...);
+        }
+    };
     std::vector<std::vector<uint32_t>> bins_; // per tile: indices into tris_
-    std::vector<TriSetup> tris_;
+    std::vector<TriSetup, Uninitialized<TriSetup>> tris_;
     std::vector<DrawStateK> states_;
     std::deque<std::vector<LightK>> lights_; // stable storage behind states_[i].shade.lights
     std::vector<uint8_t> lazy_; // per tile: LazyPlane bits of planes that hold the clear values

@@ -84,6 +84,7 @@ struct Gz::Impl {
     SoaPlanes<kVertexOut> vout;
     SoaPlanes<kVertexIn> tail;
     std::vector<std::vector<TriSetup>> setupParts;
+    std::vector<Frame::PartBins> setupBins;
 
     void finish() { st.stats.fragments += frame.render(*kernels, arena); }
     void draw(const Mesh& mesh);
@@ -157,7 +158,7 @@ void Gz::Impl::draw(const Mesh& mesh) {
         const float* vo[kVertexOut];
         for (int p = 0; p < kVertexOut; ++p) vo[p] = vout.plane(p);
         runSetup(vo, indices, indices ? first : 0, count, state);
-        if (frame.pending().size() >= size_t(limits::kMaxPendingTriangles)) {
+        if (frame.pending() >= size_t(limits::kMaxPendingTriangles)) {
             finish();
             state = frame.addState(ds, lights);
         }
@@ -203,7 +204,7 @@ void Gz::Impl::runSetup(const float* const* vo, const uint32_t* indices, size_t 
                         uint32_t state) {
     constexpr size_t kBlock = 2048;
     const size_t blocks = (count + kBlock - 1) / kBlock;
-    if (setupParts.size() < blocks) setupParts.resize(blocks);
+    if (setupParts.size() < blocks) setupParts.resize(blocks), setupBins.resize(blocks);
     const SetupTarget target{frame.width(), frame.height(), state};
     arena.execute([&] {
         tbb::parallel_for(size_t(0), blocks, [&](size_t b) {
@@ -211,13 +212,10 @@ void Gz::Impl::runSetup(const float* const* vo, const uint32_t* indices, size_t 
             const size_t begin = first + b * kBlock;
             setupTriangles(vo, indices, begin, std::min(kBlock, first + count - begin), target,
                            setupParts[b]);
+            frame.binPart(setupParts[b], setupBins[b]);
         });
     });
-    std::vector<TriSetup>& pending = frame.pending();
-    const size_t before = pending.size();
-    for (size_t b = 0; b < blocks; ++b)
-        pending.insert(pending.end(), setupParts[b].begin(), setupParts[b].end());
-    frame.bin(before);
+    frame.append(setupParts.data(), setupBins.data(), blocks, arena);
 }
 
 Gz::Gz(const Options& options) : impl_(std::make_unique<Impl>(options)) {}
