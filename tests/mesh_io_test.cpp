@@ -1175,6 +1175,22 @@ TEST(MeshHostile, PlyLaterFaceElementWithMoreFaces) {
         << o.detail;
 }
 
+TEST(MeshHostile, PlyPropertyLinesAwayFromTheirElement) {
+    // A line that is no PLY header line, then a property line, then more faces: assimp 5.2's
+    // reading of that header ended in faces of no vertex indices (an abort; found by the fuzzer).
+    // Lines of unknown kinds elsewhere stay allowed (assimp-testmodels' Wuson.ply has one; the
+    // real-model tests load it).
+    TempDir dir;
+    writeBytes(dir / "junk.ply",
+               asciiPly(kPlyFaces + "end_heaty float y\nproperty float z\n" + kPlyFaces,
+                        "3 0 1 2\n3 1 3 2\n3 0 1 2\n3 1 3 2\n"));
+    const Outcome o = expectRejected(dir / "junk.ply");
+    EXPECT_NE(o.detail.find("junk.ply:10: expected property lines right after their element line "
+                            "or its properties and comments, found one after 'end_heaty float y'"),
+              std::string::npos)
+        << o.detail;
+}
+
 TEST(MeshHostile, PlyFacesWithTextureCoordinatesOnly) {
     // A "face" element with a texcoord list and no vertex indices: assimp 5.2 read the indices
     // of faces with 6 to 8 texture coordinates through a null pointer (SEGV), and rejected the

@@ -481,6 +481,7 @@ void checkPly(const std::string& path, std::string_view file) {
     uint64_t at = 0, lineNumber = 0;
     bool ascii = true, first = true, crlf = false;
     bool plain = true, inElement = false; // see above; assimp's element takes property lines
+    std::string lastKind;                 // the latest line that is no property or comment
     PlyFormat format = PlyFormat::Unknown;
     std::vector<PlyElement> elements;
     for (;;) {
@@ -548,6 +549,16 @@ void checkPly(const std::string& path, std::string_view file) {
         } else if (word == "property") {
             plain = false; // a property before any element: assimp skips it
         }
+        // A property line that assimp does not take as its element's (after a line of another
+        // kind) is no PLY, and assimp's reading of what follows can end in faces of no vertex
+        // indices, an abort (tests/fuzz/corpus/mesh/ply_abort_header_junk). Lines of other
+        // kinds elsewhere are left alone: Blender once wrote "Created by ..." into headers.
+        if (word == "property" && !inElement && !elements.empty())
+            throw Error(path + ":" + std::to_string(lineNumber) +
+                        ": expected property lines right after their element line or its "
+                        "properties and comments, found one after " +
+                        text::describe(lastKind));
+        if (word != "property" && word != "comment") lastKind = line;
     }
     const uint64_t body = size > at ? size - at : 0;
     uint64_t need = 0;

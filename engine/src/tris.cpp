@@ -349,7 +349,7 @@ void countTokens(std::string_view text, Chunk& c) {
     };
     uint64_t tokens = n > 0 && word(p[0]), newlines = n > 0 && p[0] == '\n';
     for (size_t i = 1; i < n; ++i) {
-        tokens += word(p[i]) & !word(p[i - 1]);
+        tokens += unsigned(word(p[i])) & unsigned(!word(p[i - 1])); // no branch: vectorizes
         newlines += p[i] == '\n';
     }
     c.tokens = tokens;
