@@ -1191,6 +1191,31 @@ TEST(MeshHostile, PlyPropertyLinesAwayFromTheirElement) {
         << o.detail;
 }
 
+TEST(MeshHostile, PlyHeadersTheChecksCannotFollow) {
+    // Where the walk of PLY bodies cannot follow assimp's reading, assimp's reading ended in
+    // faces of no indices (an abort) for file after file the fuzzer made: unknown types, header
+    // bytes that end lines for assimp only, formats not on the second line. Those are errors.
+    TempDir dir;
+    const std::map<std::string, std::pair<std::string, std::string>> files = {
+        {"type.ply",
+         {asciiPly("element face 2\nproperty list uchar fnant vertex_indices\n", "3 0 1 2\n"),
+          "type.ply:8: expected a PLY header line whose faces can be checked before import"}},
+        {"nul.ply",
+         {asciiPly(std::string("comment a\0b\n", 12) + kPlyFaces, "3 0 1 2\n3 1 3 2\n"),
+          "nul.ply: expected a PLY header of text lines, found byte 0 in it"}},
+        {"format.ply",
+         {"ply\ncomment first\nformat ascii 1.0\n" + kPlyVertices + kPlyFaces + "end_header\n" +
+              kPlyVertexLines + "3 0 1 2\n3 1 3 2\n",
+          "format.ply: expected a PLY file whose faces can be checked before import, found no "
+          "known format"}},
+    };
+    for (const auto& [name, file] : files) {
+        writeBytes(dir / name, file.first);
+        const Outcome o = expectRejected(dir / name);
+        EXPECT_NE(o.detail.find(file.second), std::string::npos) << name << ": " << o.detail;
+    }
+}
+
 TEST(MeshHostile, PlyFacesWithTextureCoordinatesOnly) {
     // A "face" element with a texcoord list and no vertex indices: assimp 5.2 read the indices
     // of faces with 6 to 8 texture coordinates through a null pointer (SEGV), and rejected the

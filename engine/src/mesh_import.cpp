@@ -245,9 +245,10 @@ enum class PlyFormat { Unknown, Ascii, LittleEndian, BigEndian };
 //   strtol10 read it, so one that is no number reads as 0.
 // - Binary: the values follow one another from the end of the end_header line, one byte further
 //   if that byte is '\n' (assimp skips it, even when it is data).
-// What the walk does not follow it leaves to assimp: a header assimp could read otherwise (see
-// checkPly), "tristrips" elements, floating-point counts (and in ASCII, floating-point values
-// before the indices), and bodies that end early.
+// What the walk does not follow is an error as well (uncheckedPly): a header assimp could read
+// otherwise (see checkPly), "tristrips" elements, floating-point counts (and in ASCII,
+// floating-point values before the indices), and bodies that end early. (It used to be left to
+// assimp, and the fuzzer found aborts there in minutes.)
 
 // The lines of an ASCII PLY body as assimp's IOStreamBuffer::getNextLine cuts them: a line ends
 // at \r, \n, \0 or \f; a line end at the start of a line is skipped up to the next \n; at the end
@@ -346,8 +347,16 @@ uint32_t binaryCount(const char* p, const PlyType& t, bool bigEndian) {
 // Rejects a body with a face of 0 vertex indices, or a later "face" element longer than the
 // first (see above). `body` is where assimp goes on after the header: in ASCII, where its next
 // line starts; in binary, the first value.
+// What the walk cannot follow is an error too: the fuzzer kept finding files there whose reading
+// by assimp ends in faces of no indices (an abort).
+[[noreturn]] void uncheckedPly(const std::string& path, const std::string& what) {
+    throw Error(path + ": expected a PLY file whose faces can be checked before import, found " +
+                what);
+}
+
 void checkPlyFaces(const std::string& path, std::string_view file, size_t body, PlyFormat format,
                    const std::vector<PlyElement>& elements) {
+    const auto unchecked = [&](const char* what) { uncheckedPly(path, what); };
     constexpr size_t kNone = SIZE_MAX;
     const bool ascii = format == PlyFormat::Ascii;
     // assimp's count of every element, the vertex-index list of each face element, the last of
@@ -378,7 +387,7 @@ void checkPlyFaces(const std::string& path, std::string_view file, size_t body, 
             if (property.name == "vertex_index" || property.name == "vertex_indices") index = k;
             texcoords |= property.name == "texcoord";
         }
-        if (element.name == "tristrips" && lists) return; // triangles for all faces: not followed
+        if (element.name == "tristrips" && lists) unchecked("a 'tristrips' element");
         if (element.name != "face" || (index == kNone && !texcoords)) continue; // no faces
         // Texture coordinates for faces without indices: assimp makes the faces without any,
         // then reads them through a null pointer (or its validation rejects the faces).
@@ -398,10 +407,10 @@ void checkPlyFaces(const std::string& path, std::string_view file, size_t body, 
         const auto isFloat = [](const PlyProperty& p) {
             return p.list ? p.count.isFloat || p.type.isFloat : p.type.isFloat;
         };
-        if (element.properties[index].count.isFloat) return;
+        if (element.properties[index].count.isFloat) unchecked("a floating-point face size");
         if (ascii &&
             std::any_of(element.properties.begin(), element.properties.begin() + index, isFloat))
-            return;
+            unchecked("floating-point values before the vertex indices");
     }
     if (last == kNone) return;
 
@@ -423,7 +432,8 @@ void checkPlyFaces(const std::string& path, std::string_view file, size_t body, 
             // Fixed-size instances: skipped at once.
             uint64_t size = 0;
             for (const PlyProperty& p : properties) size += p.type.size;
-            if (size > 0 && counts[e] > (file.size() - at) / size) return; // assimp reports it
+            if (size > 0 && counts[e] > (file.size() - at) / size)
+                unchecked("a body that ends early");
             at += counts[e] * size;
             continue;
         }
@@ -432,11 +442,11 @@ void checkPlyFaces(const std::string& path, std::string_view file, size_t body, 
             bool again = false; // ASCII, at the end of the file: this line read again
             if (ascii) {
                 const PlyLines::Step step = lines.next();
-                if (step == PlyLines::Lost) return;
+                if (step == PlyLines::Lost) unchecked("a body that ends early");
                 again = step == PlyLines::Again;
                 if (index != kNone) {
                     const FaceIndices face = asciiFace(lines, properties, index);
-                    if (face == FaceIndices::Unknown) return;
+                    if (face == FaceIndices::Unknown) unchecked("a face line it cannot read");
                     none = face == FaceIndices::None;
                 }
             } else {
@@ -444,15 +454,16 @@ void checkPlyFaces(const std::string& path, std::string_view file, size_t body, 
                     const PlyProperty& p = properties[k];
                     const uint64_t left = file.size() - at;
                     if (!p.list) {
-                        if (p.type.size > left) return; // the body ends early: assimp reports it
+                        if (p.type.size > left) unchecked("a body that ends early");
                         at += p.type.size;
                         continue;
                     }
-                    if (p.count.isFloat || p.count.size > left) return;
+                    if (p.count.isFloat || p.count.size > left) unchecked("a body that ends early");
                     const uint32_t n =
                         binaryCount(file.data() + at, p.count, format == PlyFormat::BigEndian);
                     at += p.count.size;
-                    if (n > (left - p.count.size) / p.type.size) return;
+                    if (n > (left - p.count.size) / p.type.size)
+                        unchecked("a body that ends early");
                     at += n * p.type.size;
                     none |= k == index && n == 0;
                 }
@@ -467,11 +478,11 @@ void checkPlyFaces(const std::string& path, std::string_view file, size_t body, 
 
 // PLY: the header must end in end_header (within the first MiB), and the elements it declares
 // must fit in the rest of the file: in ASCII every value takes a digit and a separator, in
-// binary every scalar property its size and every list at least its count. Then, when the
-// header is plain enough that assimp reads the same elements and properties from it (lines end
-// in \n or \r\n, no \0, \f or \v bytes, "format" on the second line, every property line right
-// after its element line, its properties or comments, every type known, counts below 2^32, no
-// "TextureFile" element), checkPlyFaces reads the body.
+// binary every scalar property its size and every list at least its count. The header must be
+// plain enough that assimp reads the same elements and properties from it as checkPlyFaces,
+// which then reads the body: lines end in \n or \r\n, no \0, \f or \v bytes, "format" on the
+// second line, every property line right after its element line, its properties or comments,
+// every type known, counts below 2^32, no "TextureFile" element.
 void checkPly(const std::string& path, std::string_view file) {
     constexpr uint64_t kMaxHeader = 1 << 20;
     const uint64_t size = file.size();
@@ -480,8 +491,14 @@ void checkPly(const std::string& path, std::string_view file) {
     std::string line;
     uint64_t at = 0, lineNumber = 0;
     bool ascii = true, first = true, crlf = false;
-    bool plain = true, inElement = false; // see above; assimp's element takes property lines
-    std::string lastKind;                 // the latest line that is no property or comment
+    bool inElement = false; // assimp's element takes property lines
+    // The first header line that is not plain (see above): its number and text.
+    uint64_t unplainNumber = 0;
+    std::string unplain;
+    const auto notPlain = [&](const std::string& what) {
+        if (unplainNumber == 0) unplainNumber = lineNumber, unplain = what;
+    };
+    std::string lastKind; // the latest line that is no property or comment
     PlyFormat format = PlyFormat::Unknown;
     std::vector<PlyElement> elements;
     for (;;) {
@@ -522,7 +539,7 @@ void checkPly(const std::string& path, std::string_view file) {
             if (!parseCount(count, e.count)) // assimp's reader would read on forever
                 throw Error(path + ": expected an element count in the PLY header, found '" +
                             count.substr(0, 20) + "'");
-            plain &= e.count <= UINT32_MAX && e.name != "TextureFile";
+            if (e.count > UINT32_MAX || e.name == "TextureFile") notPlain(line);
             elements.push_back(e);
         } else if (word == "property" && !elements.empty()) {
             PlyProperty property;
@@ -543,11 +560,12 @@ void checkPly(const std::string& path, std::string_view file) {
             const PlyType& least = property.list ? property.count : property.type;
             elements.back().ascii += 2;
             elements.back().binary += least.size > 0 ? least.size : 4;
-            plain &= inElement && !property.name.empty() && property.type.size > 0 &&
-                     (!property.list || property.count.size > 0);
+            if (!inElement || property.name.empty() || property.type.size == 0 ||
+                (property.list && property.count.size == 0))
+                notPlain(line);
             elements.back().properties.push_back(property);
         } else if (word == "property") {
-            plain = false; // a property before any element: assimp skips it
+            notPlain(line); // a property before any element: assimp skips it
         }
         // A property line that assimp does not take as its element's (after a line of another
         // kind) is no PLY, and assimp's reading of what follows can end in faces of no vertex
@@ -574,10 +592,20 @@ void checkPly(const std::string& path, std::string_view file) {
 
     for (size_t i = 0; i < at; ++i) {
         const char c = head[i];
-        plain &= c != '\0' && c != '\f' && c != '\v' &&
-                 (c != '\r' || (i + 1 < at && head[i + 1] == '\n'));
+        if (c == '\0' || c == '\f' || c == '\v' ||
+            (c == '\r' && (i + 1 == at || head[i + 1] != '\n')))
+            throw Error(path + ": expected a PLY header of text lines, found byte " +
+                        std::to_string(unsigned(uint8_t(c))) + " in it");
     }
-    if (!plain || format == PlyFormat::Unknown) return;
+    if (unplainNumber != 0)
+        throw Error(path + ":" + std::to_string(unplainNumber) +
+                    ": expected a PLY header line whose faces can be checked before import "
+                    "(property lines right after their element, known types, counts below 2^32), "
+                    "found " +
+                    text::describe(unplain));
+    if (format == PlyFormat::Unknown)
+        uncheckedPly(path, "no known format (ascii, binary_little_endian or binary_big_endian) on "
+                           "the second line");
     // Where assimp goes on: just past the first line end of the end_header line (\r of \r\n);
     // in binary, past one '\n' more if there is one.
     const size_t next = size_t(at) - (crlf ? 1 : 0);
