@@ -1216,6 +1216,45 @@ TEST(MeshHostile, PlyHeadersTheChecksCannotFollow) {
     }
 }
 
+TEST(MeshHostile, ColladaIndicesAndGlbLengths) {
+    // Found by the fuzzer: a Collada index list with a stray quote, and a GLB header whose
+    // length is junk, each made assimp 5.2 allocate gigabytes (then fail, after seconds).
+    TempDir dir;
+    const auto dae = [](const std::string& indices) {
+        return "<?xml version=\"1.0\" encoding=\"utf-8\"?>\n"
+               "<COLLADA xmlns=\"http://www.collada.org/2005/11/COLLADASchema\" "
+               "version=\"1.4.1\"><library_geometries><geometry id=\"g\"><mesh>"
+               "<source id=\"p\"><float_array id=\"pa\" count=\"9\">0 0 0 1 0 0 0 1 0"
+               "</float_array><technique_common><accessor source=\"#pa\" count=\"3\" "
+               "stride=\"3\"><param name=\"X\" type=\"float\"/><param name=\"Y\" "
+               "type=\"float\"/><param name=\"Z\" type=\"float\"/></accessor>"
+               "</technique_common></source><vertices id=\"v\"><input semantic=\"POSITION\" "
+               "source=\"#p\"/></vertices><triangles count=\"1\"><input semantic=\"VERTEX\" "
+               "source=\"#v\" offset=\"0\"/><p>" +
+               indices +
+               "</p></triangles></mesh></geometry></library_geometries>"
+               "<library_visual_scenes><visual_scene id=\"s\"><node><instance_geometry "
+               "url=\"#g\"/></node></visual_scene></library_visual_scenes>"
+               "<scene><instance_visual_scene url=\"#s\"/></scene></COLLADA>\n";
+    };
+    writeBytes(dir / "good.dae", dae("0 1 2"));
+    EXPECT_EQ(gz::io::loadMesh((dir / "good.dae").string(), kDefault).triangleCount(), 1u);
+    writeBytes(dir / "quote.dae", dae("0 1\"2"));
+    Outcome o = expectRejected(dir / "quote.dae");
+    EXPECT_NE(o.detail.find("expected unsigned integers in <p>, found '\"'"), std::string::npos)
+        << o.detail;
+
+    std::string glb = "glTF";
+    for (const uint32_t v : {2u, 0x72726574u, 12u, 0x4e4f534au}) // version, length, chunk
+        for (int k = 0; k < 4; ++k) glb += char((v >> (8 * k)) & 0xff);
+    glb += "{\"asset\":{\"version\":\"2.0\"}}";
+    writeBytes(dir / "length.glb", glb);
+    o = expectRejected(dir / "length.glb");
+    EXPECT_NE(o.detail.find("expected a GLB length the file can hold, found 1920099700 bytes"),
+              std::string::npos)
+        << o.detail;
+}
+
 TEST(MeshHostile, PlyFacesWithTextureCoordinatesOnly) {
     // A "face" element with a texcoord list and no vertex indices: assimp 5.2 read the indices
     // of faces with 6 to 8 texture coordinates through a null pointer (SEGV), and rejected the
@@ -1426,7 +1465,7 @@ TEST(MeshHostile, FuzzCorpusLoadsOrFails) {
         writeBytes(file, bytes.substr(1));
         ++seeds;
         bool reproducer = false;
-        for (const char* kind : {"_hang_", "_segv_", "_abort_", "_overflow_"})
+        for (const char* kind : {"_hang_", "_segv_", "_abort_", "_overflow_", "_oom_"})
             reproducer |= name.find(kind) != std::string::npos;
         if (reproducer) {
             ++reproducers;

@@ -670,6 +670,40 @@ void checkCollada(const std::string& path, std::istream& in, uint64_t size) {
             continue;
         if (count > size) throw Error(countError(path, count, "items", size));
     }
+    // Index lists (<p>, <vcount>, <v>) hold unsigned integers only; anything else made
+    // assimp 5.2 allocate until it ran out of memory (corpus seed dae_oom_bad_index).
+    for (const char* tag : {"<p>", "<vcount>", "<v>"}) {
+        const std::string open = tag, close = "</" + open.substr(1);
+        for (size_t at = text.find(open); at != std::string::npos; at = text.find(open, at + 1)) {
+            const size_t begin = at + open.size(), end = text.find(close, begin);
+            if (end == std::string::npos) break; // assimp reports it
+            const size_t bad = text.find_first_not_of("0123456789 \t\r\n", begin);
+            if (bad < end)
+                throw Error(path + ": expected unsigned integers in " + open + ", found " +
+                            text::describe(text.substr(bad, 1)));
+        }
+    }
+}
+
+// GLB (glTF 2): a 12-byte header (magic "glTF", version 2, total length), then chunks (length,
+// type, data). assimp trusts the lengths with memory; they must fit in the file.
+void checkGlb(const std::string& path, std::istream& in, uint64_t size) {
+    unsigned char header[20] = {};
+    in.read(reinterpret_cast<char*>(header), sizeof header);
+    in.clear();
+    in.seekg(0);
+    const auto word = [&](int at) {
+        return uint32_t(header[at]) | uint32_t(header[at + 1]) << 8 |
+               uint32_t(header[at + 2]) << 16 | uint32_t(header[at + 3]) << 24;
+    };
+    // (glTF 1 binaries have another header; assimp reads those more loosely.)
+    if (in.gcount() < 12 || std::memcmp(header, "glTF", 4) != 0 || word(4) != 2) return;
+    if (word(8) > size)
+        throw Error(path + ": expected a GLB length the file can hold, found " +
+                    std::to_string(word(8)) + " bytes in " + std::to_string(size));
+    if (size >= 20 && word(12) > size - 20)
+        throw Error(path + ": expected a GLB chunk the file can hold, found " +
+                    std::to_string(word(12)) + " bytes in " + std::to_string(size));
 }
 
 // assimp takes a file as PLY when its first three bytes are "ply" in any case, whatever the
@@ -697,6 +731,7 @@ void checkBeforeAssimp(const std::string& path) {
     }
     if (ext == ".off") checkOff(path, in, size);
     if (ext == ".dae") checkCollada(path, in, size);
+    if (ext == ".glb" || ext == ".gltf") checkGlb(path, in, size);
 }
 
 Mesh loadWithAssimp(const std::string& path, const glm::vec4& defaultColor) {
