@@ -1255,6 +1255,25 @@ TEST(MeshHostile, ColladaIndicesAndGlbLengths) {
         << o.detail;
 }
 
+TEST(MeshHostile, OffCountsAsAssimpReadsThem) {
+    // assimp 5.2 reads an OFF count as the digits it starts with, wrapping past 2^32: a count
+    // with junk after it, or one of 28 digits, made it allocate gigabytes (found by the fuzzer).
+    TempDir dir;
+    const std::map<std::string, std::pair<std::string, std::string>> files = {
+        {"junk.off",
+         {"OFF\n429496729517 2.5junk 0\n0 0 0\n", "expected counts the file can hold, found "
+                                                  "429496729517 vertices"}},
+        {"long.off",
+         {"OFF\n3 5555555555555555555555555556 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n",
+          "expected a count of faces the file can hold, found '5555555555555555555555555556'"}},
+    };
+    for (const auto& [name, file] : files) {
+        writeBytes(dir / name, file.first);
+        const Outcome o = expectRejected(dir / name);
+        EXPECT_NE(o.detail.find(file.second), std::string::npos) << name << ": " << o.detail;
+    }
+}
+
 TEST(MeshHostile, PlyFacesWithTextureCoordinatesOnly) {
     // A "face" element with a texcoord list and no vertex indices: assimp 5.2 read the indices
     // of faces with 6 to 8 texture coordinates through a null pointer (SEGV), and rejected the

@@ -638,10 +638,21 @@ void checkOff(const std::string& path, std::istream& in, uint64_t size) {
         line.erase(line.begin());
         if (line.empty() && !next()) return;
     }
+    // assimp reads each count as the digits it starts with (wrapping past 2^32): those must fit
+    // in the file, whatever follows them.
+    for (size_t k = 0; k < 2 && k < line.size(); ++k) {
+        const std::string& token = line[k];
+        const size_t digits = token.find_first_not_of("0123456789");
+        uint64_t count = 0;
+        if (digits == 0) continue;
+        const char* what = k == 0 ? "vertices" : "faces";
+        if (!parseCount(token.substr(0, std::min(digits, token.size())), count))
+            throw Error(path + ": expected a count of " + what + " the file can hold, found " +
+                        text::describe(token));
+        if (tooMany(count, 2, size)) throw Error(countError(path, count, what, size));
+    }
     uint64_t vertices = 0, faces = 0;
     if (line.size() < 2 || !parseCount(line[0], vertices) || !parseCount(line[1], faces)) return;
-    if (tooMany(vertices, 2, size)) throw Error(countError(path, vertices, "vertices", size));
-    if (tooMany(faces, 2, size)) throw Error(countError(path, faces, "faces", size));
     for (uint64_t v = 0; v < vertices; ++v)
         if (!next()) return;
     for (uint64_t f = 0; f < faces; ++f) {
