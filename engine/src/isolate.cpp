@@ -117,7 +117,7 @@ bool readAll(int fd, std::chrono::steady_clock::time_point deadline, std::string
         pollfd p{fd, POLLIN, 0};
         const int ready = ::poll(&p, 1, int(std::min<long long>(left.count(), 1 << 30)));
         if (ready < 0 && errno == EINTR) continue;
-        if (ready <= 0) return false; // the deadline, or poll failing: the child is stopped
+        if (ready <= 0) return ready == 0 ? false : true;
         const ssize_t n = ::read(fd, buffer, sizeof buffer);
         if (n < 0 && errno == EINTR) continue;
         if (n <= 0) return true; // closed: the child is done (or dead)
