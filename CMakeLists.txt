@@ -102,7 +102,7 @@ add_library(Gz::engine ALIAS gz_engine)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(OpenImageIO REQUIRED IMPORTED_TARGET OpenImageIO)
 find_package(assimp REQUIRED)
-add_library(gz_io STATIC engine/src/image_io.cpp engine/src/isolate.cpp engine/src/mesh_import.cpp)
+add_library(gz_io STATIC engine/src/image_io.cpp engine/src/mesh_import.cpp)
 target_include_directories(gz_io PRIVATE ${PROJECT_SOURCE_DIR} engine/src)
 target_link_libraries(gz_io PUBLIC gz_engine
     PRIVATE $<BUILD_INTERFACE:gz_options> PkgConfig::OpenImageIO assimp::assimp)

@@ -5,7 +5,6 @@
 // never from running the code under test. Hostile files are loaded in a child process under an
 // address-space cap and a time limit, so a crash, a hang or a huge allocation fails its test
 // instead of the whole binary.
-#include "isolate.h"
 #include "scenes.h"
 
 #include <gz/image.h>
@@ -1273,72 +1272,6 @@ TEST(MeshHostile, OffCountsAsAssimpReadsThem) {
         const Outcome o = expectRejected(dir / name);
         EXPECT_NE(o.detail.find(file.second), std::string::npos) << name << ": " << o.detail;
     }
-}
-
-// The importer runs in a child process (isolate.h): its mesh comes back whole, its errors word
-// for word, and its crashes, endless loops and runaway allocations as errors.
-gz::Error isolatedError(const std::function<gz::Mesh()>& import, gz::io::IsolationLimits limits) {
-    try {
-        gz::io::runIsolated(import, "model.x", limits);
-    } catch (const gz::Error& e) {
-        return e;
-    }
-    ADD_FAILURE() << "no error";
-    return gz::Error("");
-}
-
-TEST(IsolatedImport, ResultsAndErrorsComeBack) {
-    gz::Mesh mesh;
-    for (int v = 0; v < 1000; ++v)
-        mesh.addVertex(float(v), -float(v), 0.5f, 0, 0, 1, 0.25f, 0.5f, 0.75f, 1.f / float(v + 1));
-    for (uint32_t i = 0; i < 999; ++i) mesh.indices.push_back(i);
-    const gz::Mesh back = gz::io::runIsolated([&] { return mesh; }, "model.x", {});
-    EXPECT_EQ(back.x, mesh.x);
-    EXPECT_EQ(back.a, mesh.a);
-    EXPECT_EQ(back.nz, mesh.nz);
-    EXPECT_EQ(back.indices, mesh.indices);
-    EXPECT_STREQ(
-        isolatedError([]() -> gz::Mesh { throw gz::Error("model.x:3: expected a face"); }, {})
-            .what(),
-        "model.x:3: expected a face");
-}
-
-TEST(IsolatedImport, CrashesAndHangsBecomeErrors) {
-    const std::string prefix = "model.x: cannot import (";
-    EXPECT_EQ(std::string(isolatedError([]() -> gz::Mesh { std::abort(); }, {}).what()),
-              prefix + "the importer died of signal 6, abort)");
-    const std::string segv = isolatedError(
-                                 []() -> gz::Mesh {
-                                     ::raise(SIGSEGV);
-                                     return {};
-                                 },
-                                 {})
-                                 .what();
-    EXPECT_EQ(segv.rfind(prefix, 0), 0u) << segv; // a signal, or a sanitizer's report and exit
-    gz::io::IsolationLimits brief;
-    brief.seconds = 0.5;
-    const auto start = std::chrono::steady_clock::now();
-    EXPECT_EQ(std::string(isolatedError(
-                              []() -> gz::Mesh {
-                                  ::sleep(30);
-                                  return {};
-                              },
-                              brief)
-                              .what()),
-              prefix + "the importer took longer than 0.5 s)");
-    EXPECT_LT(std::chrono::steady_clock::now() - start, std::chrono::seconds(10));
-#if !defined(__SANITIZE_ADDRESS__)
-    gz::io::IsolationLimits small;
-    small.bytes = 256ull << 20;
-    EXPECT_EQ(std::string(isolatedError(
-                              []() -> gz::Mesh {
-                                  std::vector<std::vector<char>> hog;
-                                  for (;;) hog.emplace_back(64 << 20, 'x');
-                              },
-                              small)
-                              .what()),
-              prefix + "out of memory)");
-#endif
 }
 
 TEST(MeshHostile, PlyFacesWithTextureCoordinatesOnly) {

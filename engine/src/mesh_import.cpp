@@ -1,7 +1,6 @@
 // mesh_import.cpp — mesh files through the seed's reader or assimp (part of Gz::io).
 #include <gz/mesh_io.h>
 
-#include "isolate.h"
 #include "tris.h"
 
 #include <assimp/Importer.hpp>
@@ -806,15 +805,7 @@ bool isSeedFormat(const std::string& path) {
 }
 
 Mesh loadMesh(const std::string& path, const glm::vec4& defaultColor) {
-    if (isSeedFormat(path)) return loadTris(path);
-    // assimp in a child process (isolate.h): up to a minute plus a second per MB, and 1 GiB
-    // plus 64 bytes per byte of the file.
-    std::error_code ec;
-    const uint64_t size = std::filesystem::file_size(path, ec);
-    IsolationLimits limits;
-    limits.seconds = 60 + double(ec ? 0 : size) / 1e6;
-    limits.bytes = (1ull << 30) + 64 * (ec ? 0 : size);
-    return runIsolated([&] { return loadWithAssimp(path, defaultColor); }, path, limits);
+    return isSeedFormat(path) ? loadTris(path) : loadWithAssimp(path, defaultColor);
 }
 
 } // namespace gz::io

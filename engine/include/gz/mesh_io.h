@@ -26,10 +26,6 @@ bool isSeedFormat(const std::string& path);
 // are the normalized sum of the unit normals of the triangles around each position. Every
 // failure (unreadable file, importer error, no triangles, out-of-range indices, non-finite
 // positions or colors, counts the file cannot hold) is a gz::Error naming the file, one line.
-// assimp runs in a forked child process, so that whatever it does with a hostile file (abort,
-// crash, loop, allocate without bound: the fuzzer keeps finding such inputs) ends as a gz::Error
-// too: after 60 s plus 1 s per MB of file, or past 1 GiB plus 64 bytes per byte of file of
-// address space. (Where fork() is refused, assimp runs in the calling process.)
 Mesh loadMesh(const std::string& path, const glm::vec4& defaultColor);
 
 } // namespace gz::io
