@@ -102,10 +102,29 @@ add_library(Gz::engine ALIAS gz_engine)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(OpenImageIO REQUIRED IMPORTED_TARGET OpenImageIO)
 find_package(assimp REQUIRED)
-add_library(gz_io STATIC engine/src/image_io.cpp engine/src/mesh_import.cpp)
+# assimp reads mesh files in a process of its own, gz_import (engine/src/import_process.h): a
+# file that crashes or exhausts it then costs an error, not the caller's process. Both gz_io
+# (loadMesh, which starts it) and gz_import itself hold the protocol and the assimp reader.
+add_library(gz_assimp_import OBJECT engine/src/assimp_import.cpp engine/src/import_process.cpp)
+target_include_directories(gz_assimp_import PRIVATE ${PROJECT_SOURCE_DIR} engine/include engine/src)
+target_link_libraries(gz_assimp_import PRIVATE gz_options glm::glm assimp::assimp)
+
+add_executable(gz_import engine/cli/gz_import.cpp $<TARGET_OBJECTS:gz_assimp_import>)
+target_include_directories(gz_import PRIVATE ${PROJECT_SOURCE_DIR} engine/src)
+target_link_libraries(gz_import PRIVATE gz_engine gz_options assimp::assimp)
+set_target_properties(gz_import PROPERTIES EXPORT_NAME import)
+add_executable(Gz::import ALIAS gz_import)
+
+add_library(gz_io STATIC engine/src/image_io.cpp engine/src/mesh_import.cpp
+    $<TARGET_OBJECTS:gz_assimp_import>)
 target_include_directories(gz_io PRIVATE ${PROJECT_SOURCE_DIR} engine/src)
 target_link_libraries(gz_io PUBLIC gz_engine
     PRIVATE $<BUILD_INTERFACE:gz_options> PkgConfig::OpenImageIO assimp::assimp)
+# The last place loadMesh looks for gz_import: where `cmake --install` puts it.
+target_compile_definitions(gz_io PRIVATE
+    GZ_IMPORTER_INSTALLED="${CMAKE_INSTALL_FULL_LIBEXECDIR}/gz/gz_import")
+# Whatever links gz_io in this tree finds gz_import next to itself (bin/): build it first.
+add_dependencies(gz_io gz_import)
 set_target_properties(gz_io PROPERTIES EXPORT_NAME io)
 add_library(Gz::io ALIAS gz_io)
 
@@ -144,6 +163,8 @@ install(TARGETS gz_engine EXPORT GzTargets
     ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(TARGETS gz_io EXPORT GzIoTargets
     ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(TARGETS gz_import EXPORT GzIoTargets
+    RUNTIME DESTINATION ${CMAKE_INSTALL_LIBEXECDIR}/gz)
 install(DIRECTORY engine/include/gz DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}
     FILES_MATCHING PATTERN "*.h")
 install(EXPORT GzTargets NAMESPACE Gz:: DESTINATION ${GZ_INSTALL_CMAKEDIR})

@@ -38,8 +38,16 @@ add_executable(gz_io_test mesh_io_test.cpp)
 target_include_directories(gz_io_test PRIVATE ${PROJECT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/engine/src)
 target_link_libraries(gz_io_test PRIVATE gz_io gz_reference gz_options GTest::gtest GTest::gtest_main)
 target_compile_definitions(gz_io_test PRIVATE GZ_DATA_DIR="${PROJECT_SOURCE_DIR}/data"
-    GZ_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
+    GZ_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
+    GZ_MISBEHAVE_PATH="$<TARGET_FILE:gz_import_misbehave>")
+add_dependencies(gz_io_test gz_import_misbehave)
 gtest_discover_tests(gz_io_test DISCOVERY_TIMEOUT 60)
+
+# A stand-in for gz_import that crashes, hangs or replies wrongly on request (loadMesh's side of
+# the import process is tested against it).
+add_executable(gz_import_misbehave import_misbehave.cpp ${PROJECT_SOURCE_DIR}/engine/src/import_process.cpp)
+target_include_directories(gz_import_misbehave PRIVATE ${PROJECT_SOURCE_DIR}/engine/src)
+target_link_libraries(gz_import_misbehave PRIVATE gz_engine gz_options)
 
 # Kernels that the scalar twin and the wide kernels must compute bit for bit live in the
 # kernel objects; this test keeps inline code of the AVX2 build from leaking out of gz::avx2.

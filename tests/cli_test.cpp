@@ -393,6 +393,19 @@ TEST_F(CliModels, BadModelsAreOneLineErrors) {
     expectFails(kModels / "invalid/readme.txt", ":2: expected an integer triangle count");
 }
 
+TEST_F(Cli, AModelThatCrashesAssimpIsBadInput) {
+    // glb_segv_null (a fuzz_mesh finding) makes assimp dereference a null pointer: gzrender
+    // reports it as bad input, exit 1, and writes nothing.
+    const std::string bytes =
+        readAll(fs::path(GZ_TEST_DATA_DIR).parent_path() / "fuzz/corpus/mesh/glb_segv_null");
+    ASSERT_FALSE(bytes.empty());
+    const fs::path model = dir_ / "crash.glb";
+    std::ofstream(model, std::ios::binary) << bytes.substr(1); // byte 0 is the fuzzer's
+    const std::string s = script("bad.scene", kFrame + "draw crash.glb\nsave a.png\n");
+    expectBadInput(run({s}), s + ":5: " + model.string(), ": cannot import: the importer");
+    EXPECT_FALSE(fs::exists(dir_ / "a.png"));
+}
+
 TEST(CliJson, ParserSelfCheck) {
     EXPECT_EQ(parseFlatJson("{\"a\":1,\"b\":\"x\\\"y\"}").size(), 2u);
     EXPECT_TRUE(parseFlatJson("{\"a\":1,}").empty());

@@ -2,8 +2,9 @@
 //
 // Expected values come from the fixtures' own text (tests/data/meshes/*, each says what it holds),
 // from hand computation written next to the check, or from the other formats of the same model;
-// never from running the code under test. Hostile files are loaded in a child process under an
-// address-space cap and a time limit, so a crash, a hang or a huge allocation fails its test
+// never from running the code under test. loadMesh runs assimp in a process of its own; the
+// hostile-file tests load through loadMesh in a forked child as well (under an address-space cap
+// and a time limit), so that a crash, hang or huge allocation on Gz's own side fails its test
 // instead of the whole binary.
 #include "scenes.h"
 
@@ -31,6 +32,7 @@
 #include <set>
 #include <sstream>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include <fcntl.h>
@@ -908,6 +910,212 @@ TEST(MeshIsolation, SelfCheck) {
     EXPECT_EQ(loadIsolated((dir / "missing.obj").string()).kind, Outcome::GzError);
 }
 
+// --- the import process ---------------------------------------------------------------------
+// loadMesh runs assimp in gz_import; its side of that is tested against gz_import_misbehave, which
+// does what the first word of the file says (tests/import_misbehave.cpp).
+
+double secondsSince(std::chrono::steady_clock::time_point start) {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+// The error loadMesh gives for `mode` from the stand-in importer (in this process: the point is
+// that the caller survives), and how long it took.
+std::string misbehaving(const TempDir& dir, const std::string& mode, gz::io::ImportOptions options,
+                        double* seconds = nullptr) {
+    const fs::path file = dir / (mode + ".obj");
+    writeBytes(file, mode + "\n");
+    options.importer = GZ_MISBEHAVE_PATH;
+    const auto start = std::chrono::steady_clock::now();
+    const std::string error = expectErrorNaming(
+        file.string(), [&] { gz::io::loadMesh(file.string(), kDefault, options); });
+    if (seconds) *seconds = secondsSince(start);
+    return error;
+}
+
+TEST(MeshImportProcess, TheImporterIsFoundNextToTheProgram) {
+    // In the build tree the programs, this test included, are in one folder.
+    const std::string found = gz::io::importerPath();
+    ASSERT_FALSE(found.empty());
+    const fs::path self = fs::read_symlink("/proc/self/exe");
+    EXPECT_EQ(fs::path(found), self.parent_path() / "gz_import");
+}
+
+TEST(MeshImportProcess, AnImporterThatIsNotAProgramIsAnError) {
+    TempDir dir;
+    const fs::path cube = kMeshes / "cube.obj";
+    gz::io::ImportOptions options;
+    options.importer = (dir / "nowhere" / "gz_import").string();
+    EXPECT_EQ(gz::io::importerPath(options), "");
+    std::string e = expectErrorNaming(cube.string(),
+                                      [&] { gz::io::loadMesh(cube.string(), kDefault, options); });
+    EXPECT_NE(e.find("ImportOptions::importer " + options.importer + " is not a program"),
+              std::string::npos)
+        << e;
+    // The environment's choice, when there is no explicit one, is not second-guessed either.
+    writeBytes(dir / "not_executable", "#!/bin/sh\n");
+    ASSERT_EQ(setenv("GZ_IMPORTER", (dir / "not_executable").c_str(), 1), 0);
+    EXPECT_EQ(gz::io::importerPath(), "");
+    e = expectErrorNaming(cube.string(), [&] { gz::io::loadMesh(cube.string(), kDefault); });
+    EXPECT_NE(e.find("GZ_IMPORTER " + (dir / "not_executable").string()), std::string::npos) << e;
+    ASSERT_EQ(setenv("GZ_IMPORTER", GZ_MISBEHAVE_PATH, 1), 0);
+    EXPECT_EQ(gz::io::importerPath(), GZ_MISBEHAVE_PATH);
+    const fs::path ok = dir / "env.obj";
+    writeBytes(ok, "ok\n");
+    EXPECT_EQ(gz::io::loadMesh(ok.string(), kDefault).vertexCount(), 3u); // the stand-in's triangle
+    ASSERT_EQ(unsetenv("GZ_IMPORTER"), 0);
+    EXPECT_EQ(gz::io::loadMesh(cube.string(), kDefault).vertexCount(), 8u); // the real one again
+}
+
+TEST(MeshImportProcess, TheRequestArrivesExactly) {
+    TempDir dir;
+    gz::io::ImportOptions options;
+    options.importer = GZ_MISBEHAVE_PATH;
+    options.memoryBytes = uint64_t(300) << 20;
+    options.seconds = 7.5;
+    const fs::path file = dir / "limits.obj";
+    writeBytes(file, "limits\n");
+    // A color no short decimal holds: it must arrive bit for bit.
+    const glm::vec4 color(std::nextafter(0.1f, 1.f), 1.f / 3.f, 0x1.fffffep-1f, 1e-30f);
+    const gz::Mesh m = gz::io::loadMesh(file.string(), color, options);
+    ASSERT_EQ(m.vertexCount(), 3u);
+    EXPECT_EQ(m.x[1], 300.f);
+    EXPECT_EQ(m.x[2], 7.5f);
+    for (size_t v = 0; v < 3; ++v) {
+        EXPECT_EQ(m.r[v], color.r);
+        EXPECT_EQ(m.g[v], color.g);
+        EXPECT_EQ(m.b[v], color.b);
+        EXPECT_EQ(m.a[v], color.a);
+    }
+    // Without limits, loadMesh picks them from the file's size: 1 GiB + 64 bytes per byte,
+    // 30 s + 1 s per MB.
+    writeBytes(file, "limits\n" + std::string(1000000 - 7, ' '));
+    options.memoryBytes = 0;
+    options.seconds = 0;
+    const gz::Mesh d = gz::io::loadMesh(file.string(), color, options);
+    EXPECT_EQ(d.x[1], float(((uint64_t(1) << 30) + 64000000) >> 20));
+    EXPECT_EQ(d.x[2], 31.f);
+}
+
+TEST(MeshImportProcess, NothingTheImporterPrintsCorruptsTheReply) {
+    TempDir dir;
+    const fs::path file = dir / "noise.obj";
+    writeBytes(file, "noise\n");
+    gz::io::ImportOptions options;
+    options.importer = GZ_MISBEHAVE_PATH;
+    EXPECT_EQ(gz::io::loadMesh(file.string(), kDefault, options).triangleCount(), 1u);
+}
+
+TEST(MeshImportProcess, CrashesAreErrors) {
+    TempDir dir;
+    EXPECT_NE(misbehaving(dir, "abort", {})
+                  .find("cannot import: the importer crashed on this "
+                        "file (SIGABRT)"),
+              std::string::npos);
+    EXPECT_NE(misbehaving(dir, "segv", {}).find("the importer crashed on this file (SIGSEGV)"),
+              std::string::npos);
+    EXPECT_NE(
+        misbehaving(dir, "exit7", {}).find("the importer failed on this file (exit status 7)"),
+        std::string::npos);
+}
+
+TEST(MeshImportProcess, HangsAreKilledAtTheDeadline) {
+    TempDir dir;
+    gz::io::ImportOptions options;
+    options.seconds = 0.5;
+    for (const char* mode : {"hang", "stall", "linger"}) {
+        SCOPED_TRACE(mode);
+        double seconds = 0;
+        const std::string e = misbehaving(dir, mode, options, &seconds);
+        EXPECT_NE(e.find("the importer took longer than 0.5 s (gz::io::ImportOptions::seconds)"),
+                  std::string::npos)
+            << e;
+        EXPECT_GE(seconds, 0.5);
+        EXPECT_LT(seconds, 5.0);
+    }
+}
+
+TEST(MeshImportProcess, MemoryIsLimited) {
+    TempDir dir;
+    gz::io::ImportOptions options;
+    options.memoryBytes = uint64_t(256) << 20;
+    options.seconds = 60;
+    double seconds = 0;
+    const std::string e = misbehaving(dir, "alloc", options, &seconds);
+    EXPECT_NE(e.find("the importer ran out of memory (limit 256 MB, "
+                     "gz::io::ImportOptions::memoryBytes)"),
+              std::string::npos)
+        << e;
+    EXPECT_LT(seconds, 30.0);
+    // The real importer under a limit it cannot start in.
+    options = {};
+    options.memoryBytes = 1 << 20;
+    const fs::path cube = kMeshes / "cube.obj";
+    const std::string real = expectErrorNaming(
+        cube.string(), [&] { gz::io::loadMesh(cube.string(), kDefault, options); });
+    EXPECT_NE(real.find("ran out of memory (limit 1 MB"), std::string::npos) << real;
+}
+
+TEST(MeshImportProcess, MalformedRepliesAreErrors) {
+    TempDir dir;
+    const std::map<std::string, std::string> expected = {
+        {"garbage", "the importer's reply is malformed (no reply header)"},
+        {"short", "the importer's reply is cut short"},
+        {"truncated", "the importer's reply is cut short"},
+        {"extra", "the importer's reply is malformed (bytes after the mesh)"},
+        {"badindex", "the importer's reply is malformed ("},
+        {"nan", "the importer's reply is malformed (non-finite values)"},
+        {"huge", "the importer's reply is malformed (counts beyond the importer's memory)"}};
+    for (const auto& [mode, what] : expected) {
+        SCOPED_TRACE(mode);
+        const std::string e = misbehaving(dir, mode, {});
+        EXPECT_NE(e.find(": cannot import: " + what), std::string::npos) << e;
+    }
+    // Its own errors arrive as it wrote them, on one line.
+    const std::string e = misbehaving(dir, "error", {});
+    EXPECT_EQ(e, (dir / "error.obj").string() + ": expected something else");
+    // Non-finite normals become zero, as for a file's own (not an error).
+    const fs::path file = dir / "nannormal.obj";
+    writeBytes(file, "nannormal\n");
+    gz::io::ImportOptions options;
+    options.importer = GZ_MISBEHAVE_PATH;
+    const gz::Mesh m = gz::io::loadMesh(file.string(), kDefault, options);
+    EXPECT_EQ(normal(m, 0), glm::vec3(0.f));
+    EXPECT_EQ(normal(m, 1), glm::vec3(0, 0, 1));
+}
+
+TEST(MeshImportProcess, AnAssimpCrashCostsTheCallerAnError) {
+    // glb_segv_null: a GLB on which assimp's glTF 2 reader dereferences a null pointer (found by
+    // fuzz_mesh). In this process, no fork around it: the caller gets an error and goes on.
+    const fs::path seed =
+        fs::path(GZ_TEST_DATA_DIR).parent_path() / "fuzz/corpus/mesh/glb_segv_null";
+    TempDir dir;
+    const std::string bytes = readBytes(seed);
+    ASSERT_FALSE(bytes.empty()) << seed;
+    const fs::path file = dir / "crash.glb";
+    writeBytes(file, bytes.substr(1));
+    const std::string e =
+        expectErrorNaming(file.string(), [&] { gz::io::loadMesh(file.string(), kDefault); });
+    // Plain builds see the signal; under AddressSanitizer its report ends the importer instead.
+    EXPECT_TRUE(e.find("the importer crashed on this file (SIGSEGV)") != std::string::npos ||
+                e.find("the importer failed on this file (exit status 1)") != std::string::npos)
+        << e;
+    EXPECT_EQ(gz::io::loadMesh((kMeshes / "cube.obj").string(), kDefault).vertexCount(), 8u);
+}
+
+TEST(MeshImportProcess, ThreadsImportAtOnce) {
+    const fs::path cube = kMeshes / "cube.obj";
+    const gz::Mesh one = gz::io::loadMesh(cube.string(), kDefault);
+    std::vector<gz::Mesh> meshes(8);
+    std::vector<std::thread> threads;
+    for (gz::Mesh& m : meshes)
+        threads.emplace_back([&] { m = gz::io::loadMesh(cube.string(), kDefault); });
+    for (std::thread& t : threads) t.join();
+    for (const gz::Mesh& m : meshes) {
+        EXPECT_EQ(m.x, one.x);
+        EXPECT_EQ(m.indices, one.indices);
+    }
+}
+
 const std::string kTriangleObj = "v 0 0 0\nv 1 0 0\nv 0 1 0\n";
 
 TEST(MeshHostile, OutOfRangeIndices) {
@@ -1469,9 +1677,9 @@ TEST(MeshHostile, EveryModelOfTheMainFormatsLoadsOrFails) {
 TEST(MeshHostile, FuzzCorpusLoadsOrFails) {
     // fuzz_mesh's seeds (tests/fuzz/corpus/mesh; the first byte of each picks the extension, as
     // in fuzz_mesh.cpp) load or are a gz::Error naming the file, in time, as fuzz_mesh wants
-    // them (off_huge_counts is one passing on assimp's std::bad_alloc under the memory cap
-    // here). The reproducers of fixed findings among them, named for the hang, crash, abort or
-    // overflow they were, are errors of Gz's own checks.
+    // them (off_huge_counts is one failing as the importer runs out of memory). The reproducers
+    // of fixed findings among them, named for the hang, crash, abort or overflow they were, are
+    // errors: of Gz's checks before assimp, or (glb_segv_null) of the import process.
     const fs::path corpus = fs::path(GZ_TEST_DATA_DIR).parent_path() / "fuzz/corpus/mesh";
     static const char* kExtensions[] = {".obj",  ".ply", ".stl", ".off",
                                         ".gltf", ".glb", ".dae", ".tris"};

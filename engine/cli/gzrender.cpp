@@ -3,8 +3,8 @@
 // Exit codes: 0 success; 1 bad input or I/O (one line on stderr: "file:line: expected ...");
 // 2 usage error (a message and the usage line on stderr).
 #include "json_string.h"
-#include <gz/mesh_io.h>
 #include "script.h"
+#include <gz/mesh_io.h>
 
 #include <gz/gz.h>
 
@@ -186,7 +186,9 @@ int render(const Cli& cli) {
     const char* backend = gz::backendName(gz.backend());
 
     gz::script::Host host;
-    host.loadMesh = gz::io::loadMesh;
+    host.loadMesh = [](const std::string& path, const glm::vec4& color) {
+        return gz::io::loadMesh(path, color);
+    };
     host.save = [](const gz::Image& image, const std::string& path) { image.save(path); };
     if (cli.stats) {
         host.onSave = [&](const gz::script::SaveReport& r) { printStats(r, backend, threads); };

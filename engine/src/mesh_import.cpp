@@ -1,180 +1,41 @@
-// mesh_import.cpp — mesh files through the seed's reader or assimp (part of Gz::io).
+// mesh_import.cpp — mesh files through the seed's reader or, in a process of its own, assimp
+// (part of Gz::io).
 #include <gz/mesh_io.h>
 
+#include "assimp_import.h"
+#include "import_process.h"
 #include "tris.h"
-
-#include <assimp/Importer.hpp>
-#include <assimp/postprocess.h>
-#include <assimp/scene.h>
 
 #include <algorithm>
 #include <array>
 #include <cctype>
 #include <cerrno>
-#include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
-#include <numeric>
 #include <sstream>
 #include <string_view>
 #include <vector>
 
-#include <glm/geometric.hpp>
+#include <unistd.h>
+
+#ifndef GZ_IMPORTER_INSTALLED
+#define GZ_IMPORTER_INSTALLED ""
+#endif
 
 namespace gz::io {
 namespace {
-
-std::string lowerExtension(const std::string& path) {
-    std::string ext = std::filesystem::path(path).extension().string();
-    for (char& c : ext) c = char(std::tolower(static_cast<unsigned char>(c)));
-    return ext;
-}
-
-// Importer messages may span lines; gz::Error messages are one line.
-std::string oneLine(std::string s) {
-    std::replace_if(
-        s.begin(), s.end(), [](char c) { return c == '\n' || c == '\r'; }, ' ');
-    while (!s.empty() && s.back() == ' ') s.pop_back();
-    return s;
-}
-
-bool finite(const aiVector3D& v) {
-    return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z);
-}
-
-bool isGltf(const std::string& ext) { return ext == ".gltf" || ext == ".glb"; }
-
-// The diffuse color of material `index`, unless assimp made the material up. Most importers name
-// the material they make up AI_DEFAULT_MATERIAL_NAME or leave it unnamed. glTF materials need no
-// name, so there the made-up one is recognized by its place instead: assimp's glTF 2 importer
-// always appends it after the file's materials.
-bool materialColor(const aiScene& scene, unsigned index, const std::string& ext, glm::vec4& color) {
-    const aiMaterial& material = *scene.mMaterials[index];
-    if (isGltf(ext)) {
-        if (index + 1 == scene.mNumMaterials) return false;
-    } else {
-        aiString name;
-        material.Get(AI_MATKEY_NAME, name);
-        if (name.length == 0 || std::strcmp(name.C_Str(), AI_DEFAULT_MATERIAL_NAME) == 0)
-            return false;
-    }
-    aiColor4D diffuse;
-    if (material.Get(AI_MATKEY_COLOR_DIFFUSE, diffuse) != AI_SUCCESS) return false;
-    float opacity = diffuse.a;
-    material.Get(AI_MATKEY_OPACITY, opacity);
-    color = {diffuse.r, diffuse.g, diffuse.b, opacity};
-    return true;
-}
-
-// Smooth normals for a triangle mesh without any: at each position, the normalized sum of the
-// unit normals of the triangles touching it (at any vertex there, so seams of texture
-// coordinates or colors do not show). Zero where that sum is zero or the triangles are
-// degenerate. (assimp's GenSmoothNormals step is not used: on a mesh whose faces already share
-// vertices, as the PLY, OFF and glTF importers deliver them, it keeps only one face's normal
-// per vertex.) Indices must be in range.
-std::vector<glm::vec3> smoothNormals(const aiMesh& in) {
-    const unsigned n = in.mNumVertices;
-    // Number the distinct positions: sort the vertices by position, equal ones get one id.
-    const auto key = [&](unsigned v) {
-        const aiVector3D& p = in.mVertices[v];
-        return std::array<float, 3>{p.x + 0.f, p.y + 0.f, p.z + 0.f}; // -0 and +0 alike
-    };
-    std::vector<unsigned> order(n);
-    std::iota(order.begin(), order.end(), 0u);
-    std::sort(order.begin(), order.end(), [&](unsigned a, unsigned b) { return key(a) < key(b); });
-    std::vector<unsigned> group(n);
-    unsigned groups = 0;
-    for (unsigned i = 0; i < n; ++i) {
-        if (i > 0 && key(order[i]) != key(order[i - 1])) ++groups;
-        group[order[i]] = groups;
-    }
-    std::vector<glm::vec3> sum(n > 0 ? groups + 1 : 0, glm::vec3(0));
-    for (unsigned f = 0; f < in.mNumFaces; ++f) {
-        const aiFace& face = in.mFaces[f];
-        if (face.mNumIndices != 3) continue;
-        const aiVector3D &a = in.mVertices[face.mIndices[0]], &b = in.mVertices[face.mIndices[1]],
-                         &c = in.mVertices[face.mIndices[2]];
-        const glm::vec3 e1(b.x - a.x, b.y - a.y, b.z - a.z), e2(c.x - a.x, c.y - a.y, c.z - a.z);
-        const glm::vec3 cross = glm::cross(e1, e2);
-        const float length = glm::length(cross);
-        if (!(length > 0.f) || !std::isfinite(length)) continue; // degenerate
-        for (unsigned k = 0; k < 3; ++k) sum[group[face.mIndices[k]]] += cross / length;
-    }
-    std::vector<glm::vec3> normals(n, glm::vec3(0));
-    for (unsigned v = 0; v < n; ++v) {
-        const glm::vec3& s = sum[group[v]];
-        const float length = glm::length(s);
-        if (length > 1e-6f && std::isfinite(length)) normals[v] = s / length;
-    }
-    return normals;
-}
-
-// Appends assimp mesh number `index` (triangles only) to `out`, checking what the engine
-// relies on.
-void append(const std::string& path, const aiScene& scene, unsigned index,
-            const glm::vec4& defaultColor, Mesh& out) {
-    const aiMesh& in = *scene.mMeshes[index];
-    const auto fail = [&](const std::string& what) {
-        throw Error(path + ": expected " + what + " in mesh " + std::to_string(index));
-    };
-    glm::vec4 color = defaultColor;
-    if (in.mMaterialIndex < scene.mNumMaterials) {
-        materialColor(scene, in.mMaterialIndex, lowerExtension(path), color);
-    }
-    // Indices first: the smooth normals read positions through them.
-    for (unsigned f = 0; f < in.mNumFaces; ++f) {
-        const aiFace& face = in.mFaces[f];
-        if (face.mNumIndices != 3) {
-            fail("triangles, found a face with " + std::to_string(face.mNumIndices) + " vertices");
-        }
-        for (unsigned k = 0; k < 3; ++k) {
-            if (face.mIndices[k] >= in.mNumVertices) {
-                fail("vertex indices below " + std::to_string(in.mNumVertices) + ", found " +
-                     std::to_string(face.mIndices[k]) + " in face " + std::to_string(f));
-            }
-        }
-    }
-    const std::vector<glm::vec3> generated =
-        in.HasNormals() ? std::vector<glm::vec3>() : smoothNormals(in);
-    const aiColor4D* colors = in.HasVertexColors(0) ? in.mColors[0] : nullptr;
-    // OFF colors are floats in [0, 1] or integers 0..255 (Geomview); assimp passes either on as
-    // read, so a file with any value above 1 holds the integer kind.
-    float colorScale = 1.f;
-    if (colors && lowerExtension(path) == ".off") {
-        for (unsigned v = 0; v < in.mNumVertices; ++v)
-            if (colors[v].r > 1.f || colors[v].g > 1.f || colors[v].b > 1.f || colors[v].a > 1.f)
-                colorScale = 1.f / 255.f;
-    }
-    const size_t base = out.vertexCount();
-    for (unsigned v = 0; v < in.mNumVertices; ++v) {
-        const aiVector3D& p = in.mVertices[v];
-        if (!finite(p)) {
-            fail("finite positions, found a non-finite one at vertex " + std::to_string(v));
-        }
-        aiVector3D n = in.HasNormals() ? in.mNormals[v]
-                                       : aiVector3D(generated[v].x, generated[v].y, generated[v].z);
-        if (!finite(n)) n = aiVector3D(0, 0, 0); // the file's own may be degenerate
-        glm::vec4 c = color;
-        if (colors) c = glm::vec4(colors[v].r, colors[v].g, colors[v].b, colors[v].a) * colorScale;
-        if (!std::isfinite(c.r) || !std::isfinite(c.g) || !std::isfinite(c.b) ||
-            !std::isfinite(c.a)) {
-            fail("finite colors, found a non-finite one at vertex " + std::to_string(v));
-        }
-        out.addVertex(p.x, p.y, p.z, n.x, n.y, n.z, c.r, c.g, c.b, c.a);
-    }
-    for (unsigned f = 0; f < in.mNumFaces; ++f)
-        for (unsigned k = 0; k < 3; ++k)
-            out.indices.push_back(uint32_t(base + in.mFaces[f].mIndices[k]));
-}
 
 // --- Checks before assimp ------------------------------------------------------------------
 // Where assimp (5.2) trusts a file too far, the file is checked first: a PLY header without
 // end_header makes its reader loop forever; element counts in PLY, OFF and Collada headers are
 // allocated before the data is read, so a tiny file can ask for gigabytes; and the OFF reader
 // clamps out-of-range vertex indices into range instead of failing. Each check rejects only
-// files that cannot be valid; anything it does not understand it leaves to assimp.
+// files that cannot be valid; anything it does not understand it leaves to assimp. The import
+// process's limits contain whatever gets past them; the checks give those files an error that
+// says what is wrong with them, and spare starting a process for them.
 
 // Counts a file of `bytes` bytes cannot hold, at `perElement` bytes at least per element.
 bool tooMany(uint64_t count, uint64_t perElement, uint64_t bytes) {
@@ -745,8 +606,48 @@ void checkBeforeAssimp(const std::string& path) {
     if (ext == ".glb" || ext == ".gltf") checkGlb(path, in, size);
 }
 
-Mesh loadWithAssimp(const std::string& path, const glm::vec4& defaultColor) {
-    // Check readability first so a missing file reads the same as for the seed format.
+// --- The importer ---------------------------------------------------------------------------
+
+constexpr const char* kImporterName = "gz_import";
+
+bool isProgram(const std::filesystem::path& p) {
+    std::error_code ec;
+    return std::filesystem::is_regular_file(p, ec) && ::access(p.c_str(), X_OK) == 0;
+}
+
+// The folder of the running program, or "" where /proc does not say.
+std::filesystem::path programFolder() {
+    std::error_code ec;
+    const std::filesystem::path self = std::filesystem::read_symlink("/proc/self/exe", ec);
+    return ec ? std::filesystem::path() : self.parent_path();
+}
+
+} // namespace
+
+std::string importerPath(const ImportOptions& options) {
+    if (!options.importer.empty()) return isProgram(options.importer) ? options.importer : "";
+    if (const char* env = std::getenv("GZ_IMPORTER"); env && *env) return isProgram(env) ? env : "";
+    if (const std::filesystem::path folder = programFolder(); !folder.empty()) {
+        for (const std::filesystem::path& p :
+             {folder / kImporterName, folder / ".." / "libexec" / "gz" / kImporterName})
+            if (isProgram(p)) return p.lexically_normal().string();
+    }
+    if (*GZ_IMPORTER_INSTALLED && isProgram(GZ_IMPORTER_INSTALLED)) return GZ_IMPORTER_INSTALLED;
+    return "";
+}
+
+bool isSeedFormat(const std::string& path) {
+    const std::string ext = lowerExtension(path);
+    if (ext.empty() || ext == ".tris" || ext == ".tri" || ext == ".txt") return true;
+    return !assimpReadsExtension(ext);
+}
+
+Mesh loadMesh(const std::string& path, const glm::vec4& defaultColor,
+              const ImportOptions& options) {
+    if (isSeedFormat(path)) return loadTris(path);
+    // Readability first, so a missing file reads the same as for the seed format.
+    std::error_code ec;
+    const uint64_t size = std::filesystem::file_size(path, ec);
     if (std::FILE* f = std::fopen(path.c_str(), "rb")) {
         std::fclose(f);
     } else {
@@ -754,58 +655,33 @@ Mesh loadWithAssimp(const std::string& path, const glm::vec4& defaultColor) {
     }
     checkBeforeAssimp(path);
 
-    Assimp::Importer importer;
-    // Points and lines are dropped: the engine draws triangles only. Smooth normals are made
-    // here (smoothNormals), not by assimp.
-    importer.SetPropertyInteger(AI_CONFIG_PP_SBP_REMOVE,
-                                aiPrimitiveType_POINT | aiPrimitiveType_LINE);
-    const aiScene* scene =
-        importer.ReadFile(path, aiProcess_Triangulate | aiProcess_JoinIdenticalVertices |
-                                    aiProcess_PreTransformVertices | aiProcess_SortByPType |
-                                    aiProcess_ValidateDataStructure);
-    if (!scene) {
-        throw Error(path + ": cannot import (assimp: " + oneLine(importer.GetErrorString()) + ")");
+    const std::string program = importerPath(options);
+    if (program.empty()) {
+        const char* env = std::getenv("GZ_IMPORTER");
+        std::string which = "gz_import was not found";
+        if (!options.importer.empty() || (env && *env)) {
+            which = options.importer.empty() ? "GZ_IMPORTER " : "ImportOptions::importer ";
+            which += options.importer.empty() ? env : options.importer.c_str();
+            which += " is not a program";
+        }
+        throw Error(path + ": cannot import: " + which +
+                    " (gz_import reads mesh files for Gz; point GZ_IMPORTER or "
+                    "gz::io::ImportOptions::importer at it)");
     }
-    if (scene->mFlags & AI_SCENE_FLAGS_INCOMPLETE) {
-        throw Error(path + ": expected a complete scene, found an incomplete one");
-    }
-
-    // After SortByPType every mesh holds one primitive type; the triangle meshes are merged.
-    // (Triangulated polygons also carry the NGON encoding flag.)
-    const auto isTriangles = [](const aiMesh* m) {
-        return (m->mPrimitiveTypes & ~aiPrimitiveType_NGONEncodingFlag) == aiPrimitiveType_TRIANGLE;
-    };
-    uint64_t vertices = 0, indices = 0;
-    for (unsigned m = 0; m < scene->mNumMeshes; ++m) {
-        if (!isTriangles(scene->mMeshes[m])) continue;
-        vertices += scene->mMeshes[m]->mNumVertices;
-        indices += uint64_t(scene->mMeshes[m]->mNumFaces) * 3;
-    }
-    if (indices == 0) throw Error(path + ": expected triangles, found none");
-    if (vertices > UINT32_MAX) {
-        throw Error(path + ": expected at most 2^32 - 1 vertices, found " +
-                    std::to_string(vertices));
-    }
-
-    Mesh mesh;
-    mesh.reserve(vertices);
-    mesh.indices.reserve(indices);
-    for (unsigned m = 0; m < scene->mNumMeshes; ++m) {
-        if (isTriangles(scene->mMeshes[m])) append(path, *scene, m, defaultColor, mesh);
-    }
-    return mesh;
-}
-
-} // namespace
-
-bool isSeedFormat(const std::string& path) {
-    const std::string ext = lowerExtension(path);
-    if (ext.empty() || ext == ".tris" || ext == ".tri" || ext == ".txt") return true;
-    return !Assimp::Importer().IsExtensionSupported(ext);
+    importer::Request request;
+    request.path = path;
+    request.color = defaultColor;
+    const uint64_t fileBytes = ec ? 0 : size;
+    request.seconds = options.seconds > 0 ? options.seconds : 30.0 + double(fileBytes) / 1e6;
+    request.memoryBytes =
+        options.memoryBytes > 0
+            ? options.memoryBytes
+            : (uint64_t(1) << 30) + std::min<uint64_t>(fileBytes, 1ull << 40) * 64;
+    return importer::run(program, request);
 }
 
 Mesh loadMesh(const std::string& path, const glm::vec4& defaultColor) {
-    return isSeedFormat(path) ? loadTris(path) : loadWithAssimp(path, defaultColor);
+    return loadMesh(path, defaultColor, ImportOptions());
 }
 
 } // namespace gz::io

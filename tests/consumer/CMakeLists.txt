@@ -33,7 +33,9 @@ option(GZ_CONSUMER_IO "Also check Gz::io (needs OpenImageIO and assimp)" ON)
 if(GZ_CONSUMER_IO)
     find_package(Gz 0.1 REQUIRED COMPONENTS io)
     add_executable(gz_consumer_io main.cpp)
-    target_compile_definitions(gz_consumer_io PRIVATE GZ_CONSUMER_IO=1)
+    # loadMesh runs the package's mesh importer, an imported executable target.
+    target_compile_definitions(gz_consumer_io PRIVATE GZ_CONSUMER_IO=1
+        GZ_CONSUMER_IMPORTER="$<TARGET_FILE:Gz::import>")
     target_compile_options(gz_consumer_io PRIVATE -Wall -Wextra)
     target_link_libraries(gz_consumer_io PRIVATE Gz::io)
 endif()

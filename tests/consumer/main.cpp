@@ -197,7 +197,11 @@ void meshImport() {
     const std::filesystem::path path =
         std::filesystem::temp_directory_path() / "gz_consumer_square.obj";
     std::ofstream(path) << "v -1 -1 0\nv 1 -1 0\nv 1 1 0\nv -1 1 0\nf 1 2 3\nf 1 3 4\n";
-    const gz::Mesh mesh = gz::io::loadMesh(path.string(), {0.5f, 0.25f, 1.f, 1.f});
+    // This program is not installed next to the package's importer, so it is told where that
+    // is (CMakeLists.txt passes $<TARGET_FILE:Gz::import>).
+    gz::io::ImportOptions options;
+    options.importer = GZ_CONSUMER_IMPORTER;
+    const gz::Mesh mesh = gz::io::loadMesh(path.string(), {0.5f, 0.25f, 1.f, 1.f}, options);
     std::filesystem::remove(path);
     check(mesh.vertexCount() == 4 && mesh.triangleCount() == 2, "loadMesh: 4 vertices, 2 faces");
     check(!mesh.a.empty() && mesh.r[0] == 0.5f && mesh.b[0] == 1.f,

@@ -5,6 +5,7 @@
 
 #include <gz/mesh.h>
 
+#include <cstdint>
 #include <string>
 
 #include <glm/glm.hpp>
@@ -26,6 +27,37 @@ bool isSeedFormat(const std::string& path);
 // are the normalized sum of the unit normals of the triangles around each position. Every
 // failure (unreadable file, importer error, no triangles, out-of-range indices, non-finite
 // positions or colors, counts the file cannot hold) is a gz::Error naming the file, one line.
+//
+// assimp reads the file in a process of its own, the gz_import program (installed by Gz::io's
+// package), so that a file on which it crashes, hangs or allocates without bound costs an error
+// ("cannot import: the importer crashed on this file (SIGSEGV)", "... took longer than 40 s",
+// "... ran out of memory (limit 1088 MB ...)"), never the calling process. Before that the file
+// is checked for what is known to throw assimp off (PLY headers and face lists, element counts
+// the file cannot hold), which then gets an error saying what is wrong. Safe to call from
+// several threads at once (each call runs its own gz_import); seed-format files are read here,
+// in this process.
 Mesh loadMesh(const std::string& path, const glm::vec4& defaultColor);
+
+// Where and within which limits loadMesh runs the importer.
+struct ImportOptions {
+    // The gz_import program. Empty: $GZ_IMPORTER when set, else gz_import in the running
+    // program's folder, else ../libexec/gz/gz_import from there, else the one `cmake --install`
+    // puts in CMAKE_INSTALL_PREFIX/libexec/gz as configured when Gz was built. A project that
+    // installs Gz elsewhere can pass $<TARGET_FILE:Gz::import> (the package's imported target).
+    std::string importer;
+    // Wall-clock limit on one import, in seconds; 0: 30 s plus 1 s per MB of file. The importer
+    // is killed when it passes.
+    double seconds = 0;
+    // Limit on the importer's address space in bytes (its resident memory, in a build with
+    // AddressSanitizer); 0: 1 GiB plus 64 bytes per byte of file.
+    uint64_t memoryBytes = 0;
+};
+
+Mesh loadMesh(const std::string& path, const glm::vec4& defaultColor, const ImportOptions& options);
+
+// The gz_import program loadMesh would run with these options (an explicit importer or
+// $GZ_IMPORTER that is not a program: none, no search), or "" when there is none; loadMesh then
+// fails with an error saying how to point it at one.
+std::string importerPath(const ImportOptions& options = {});
 
 } // namespace gz::io

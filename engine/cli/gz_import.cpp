@@ -1,0 +1,40 @@
+// gz_import — reads one mesh file with assimp and writes it to stdout for gz::io::loadMesh.
+//
+// Not a program for people: loadMesh starts it for each mesh file assimp reads, so that a file on
+// which assimp crashes, hangs or runs out of memory ends this process, not the caller's. The
+// command line and the reply are described in engine/src/import_process.h.
+//
+// Exit status: 0 after a reply (a mesh or an error), 3 out of memory, 2 a bad command line.
+#include "assimp_import.h"
+#include "import_process.h"
+
+#include <cstdio>
+#include <cstdlib>
+#include <exception>
+#include <new>
+
+#include <unistd.h>
+
+int main(int argc, char** argv) {
+    namespace importer = gz::io::importer;
+    importer::Request request;
+    if (!importer::parseRequest(argc, argv, request)) {
+        std::fprintf(
+            stderr,
+            "usage: gz_import MEMORY_BYTES SECONDS R G B A PATH (run by gz::io::loadMesh)\n");
+        return importer::kExitUsage;
+    }
+    const int reply = importer::takeReplyChannel();
+    importer::limitThisProcess(request);
+    try {
+        const gz::Mesh mesh = gz::io::importWithAssimp(request.path, request.color);
+        importer::writeMesh(reply, mesh);
+    } catch (const std::bad_alloc&) {
+        std::_Exit(importer::kExitOutOfMemory);
+    } catch (const std::exception& e) {
+        importer::writeError(reply, e.what());
+    }
+    // No teardown: the scene is freed with the process (and a sanitized build's leak check,
+    // which assimp's error paths would fail, does not run).
+    std::_Exit(0);
+}

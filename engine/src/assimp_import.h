@@ -1,0 +1,29 @@
+// assimp_import.h — a mesh file read by assimp in this process.
+//
+// Only the gz_import program (engine/cli/gz_import.cpp) imports: gz::io::loadMesh runs that
+// program (import_process.h), so that a file on which assimp crashes, hangs or runs out of
+// memory costs the caller an error instead of its process.
+#pragma once
+
+#include <gz/mesh.h>
+
+#include <string>
+
+#include <glm/glm.hpp>
+
+namespace gz::io {
+
+// ".obj" for "dir/Model.OBJ"; "" without an extension.
+std::string lowerExtension(const std::string& path);
+
+// Importer messages may span lines; gz::Error messages are one line.
+std::string oneLine(std::string s);
+
+// Whether assimp has an importer for files with extension `ext` (lower case, with the dot).
+bool assimpReadsExtension(const std::string& ext);
+
+// The import gz::io::loadMesh describes (gz/mesh_io.h), minus the checks it makes before
+// assimp sees the file. Throws gz::Error; may crash, hang or exhaust memory on a hostile file.
+Mesh importWithAssimp(const std::string& path, const glm::vec4& defaultColor);
+
+} // namespace gz::io
