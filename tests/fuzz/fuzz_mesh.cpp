@@ -4,8 +4,10 @@
 // and the rest is the file. A mesh that loads is validated and rendered on every backend (see
 // fuzz_common.h for what counts as a bug).
 //
-// Assimp is the system library, built without sanitizers: memory errors inside it show up only
-// when they crash or pass through an intercepted call (memcpy, free, ...).
+// assimp runs in loadMesh's import process (the gz_import program next to this one, built with
+// the same sanitizers): a crash, hang or runaway allocation there must come back as a gz::Error.
+// What this process's coverage sees is Gz's side: the checks before assimp, starting the
+// importer, reading and checking its reply, and rendering what loads.
 #include "fuzz_common.h"
 
 #include <gz/mesh_io.h>
@@ -44,6 +46,15 @@ void removeScratchDir() {
     std::filesystem::remove_all(scratchDir(), ignored);
 }
 
+// Limits below libFuzzer's (-timeout=10, -rss_limit_mb=2048 for this process), so that the
+// importer is stopped by loadMesh, as in use, before the fuzzer calls the input a hang.
+gz::io::ImportOptions importOptions() {
+    gz::io::ImportOptions options;
+    options.seconds = 5;
+    options.memoryBytes = uint64_t(1) << 30;
+    return options;
+}
+
 } // namespace
 
 extern "C" int LLVMFuzzerInitialize(int*, char***) {
@@ -63,7 +74,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     }
     gz::Mesh mesh;
     try {
-        mesh = gz::io::loadMesh(path, {0.8f, 0.7f, 0.6f, 1.f});
+        mesh = gz::io::loadMesh(path, {0.8f, 0.7f, 0.6f, 1.f}, importOptions());
     } catch (const gz::Error& e) {
         gzfuzz::checkMessage(e, path + ":", gzfuzz::Text::OneLine);
         gzfuzz::note(e.what());

@@ -4,19 +4,15 @@
 # its seed corpus, so the repository is never written to. TARGETs: tris script mesh (default:
 # all three, one after the other).
 #
-# First every committed seed is replayed: one that fails (a fixed bug back) fails the run,
-# whoever is to blame. Then the run exits 1 if a fuzzer finds a crash, a hang (10 s), an
-# out-of-memory (2 GB), a sanitizer report or a broken promise (see fuzz_common.h) in Gz; each
-# reproducer is kept under build-fuzz/artifacts/ and printed with the command that replays it.
-#
-# Findings inside assimp (the system library, which Gz cannot fix) are printed as warnings and
-# do not fail the run unless GZ_FUZZ_STRICT=1: a finding is assimp's when the innermost frame of
-# its report that is not libc, libstdc++, the sanitizers or libFuzzer lies in libassimp. So that
-# one of them does not end the mesh run early, the mesh fuzzer runs in libFuzzer's fork mode and
-# keeps going after crashes and hangs.
+# First every committed seed is replayed: one that fails (a fixed bug back) fails the run.
+# Then the run exits 1 if a fuzzer finds a crash, a hang (10 s), an out-of-memory (2 GB), a
+# sanitizer report or a broken promise (see fuzz_common.h); each reproducer is kept under
+# build-fuzz/artifacts/ and printed with the command that replays it. assimp itself runs in
+# loadMesh's import process (gz_import), so what fuzz_mesh can find is Gz's: a crash or hang
+# inside assimp must come back as a gz::Error, and anything else is a finding.
 #
 # Environment: GZ_FUZZ_BUILD (build folder, default build-fuzz), CC / CXX (default clang-14 /
-# clang++-14), GZ_FUZZ_JOBS (build parallelism, default nproc), GZ_FUZZ_STRICT.
+# clang++-14), GZ_FUZZ_JOBS (build parallelism, default nproc).
 set -euo pipefail
 
 seconds=${1:-60}
@@ -54,17 +50,10 @@ trap 'rm -rf "$scratch"' EXIT
 mkdir -p "$scratch/tmp"
 export TMPDIR=$scratch/tmp
 
-# Who a reproducer's report blames: "gz", "assimp", or "none" when it no longer fails.
-blame() {
-    local report frame
-    report=$(timeout 120 "$1" "${limits[@]}" "$2" 2>&1) && { echo none; return; }
-    frame=$(grep -E '^ *#[0-9]+ ' <<<"$report" |
-        grep -v -E 'lib(c|m|gcc_s|stdc\+\+)\.so|ld-linux|/libio/|/sysdeps/|/nptl/|in (__interceptor_|__sanitizer|__asan|__ubsan|__lsan|fuzzer::)|in (operator new|operator delete|malloc|calloc|realloc|free|abort|raise)\b|in (mem|str)[a-z]+ ' |
-        head -n 1)
-    case $frame in
-    *libassimp*) echo assimp ;;
-    *) echo gz ;;
-    esac
+# Whether a reproducer still fails when replayed alone ("none" when it does not).
+replays() {
+    timeout 120 "$1" "${limits[@]}" "$2" >/dev/null 2>&1 && { echo none; return; }
+    echo yes
 }
 
 # The small models of assimp-testmodels (setup.sh installs it) as extra mesh seeds, each behind
@@ -92,12 +81,6 @@ for t in "${targets[@]}"; do
         -artifact_prefix="$artifacts/$t-")
     [ -f "$here/$t.dict" ] && args+=(-dict="$here/$t.dict")
     asan=$ASAN_OPTIONS
-    if [ "$t" = mesh ]; then
-        args+=(-fork=1 -ignore_crashes=1 -ignore_timeouts=1 -ignore_ooms=1)
-        # assimp 5.2.5 leaks on many of its error paths; Gz's side of mesh import allocates
-        # nothing by hand.
-        asan+=:detect_leaks=0
-    fi
     log=$build/logs/$t.log
     # The committed seeds must all pass, whoever a failure would blame: fixed bugs stay fixed.
     if ! (cd "$scratch/work-$t" && ASAN_OPTIONS=$asan "$bin" "${limits[@]}" "$seeds"/*) \
@@ -110,32 +93,23 @@ for t in "${targets[@]}"; do
     fi
     echo "fuzz: $t for $seconds s (log: $log)"
     before=$(ls "$artifacts" | grep "^$t-" || true)
-    # Fork mode writes its jobs' logs to the working folder: keep them out of the repository.
     status=0
     (cd "$scratch/work-$t" && ASAN_OPTIONS=$asan "$bin" "${args[@]}") >"$log" 2>&1 || status=$?
-    { grep -E '^stat::(number_of_executed_units|new_units_added)' "$log" ||
-        grep -E '^#[0-9]+: cov' "$log" | tail -n 1; } | sed 's/^/    /' || true
+    grep -E '^stat::(number_of_executed_units|new_units_added)' "$log" | sed 's/^/    /' || true
     new=$(comm -13 <(echo "$before") <(ls "$artifacts" | grep "^$t-" || true))
-    # In fork mode libFuzzer exits non-zero after any ignored finding: the reproducers decide.
-    if [ "$status" -ne 0 ] && [ "$t" != mesh ]; then
+    if [ "$status" -ne 0 ] && [ -z "$new" ]; then
         failed=1
-        if [ -z "$new" ]; then
-            echo "fuzz: $t FAILED (exit $status); last lines of $log:" >&2
-            grep -v '^#' "$log" | tail -n 30 >&2
-        fi
+        echo "fuzz: $t FAILED (exit $status); last lines of $log:" >&2
+        grep -v '^#' "$log" | tail -n 30 >&2
     fi
     for f in $new; do
-        who=$(ASAN_OPTIONS=$asan blame "$bin" "$artifacts/$f")
-        if [ "$who" = none ]; then
+        if [ "$(ASAN_OPTIONS=$asan replays "$bin" "$artifacts/$f")" = none ]; then
+            # (A timing-dependent hang on a loaded machine, typically; kept for a look.)
             echo "fuzz: warning: $t: a finding that does not reproduce: $artifacts/$f" >&2
             continue
         fi
-        if [ "$who" = assimp ] && [ -z "${GZ_FUZZ_STRICT:-}" ]; then
-            echo "fuzz: warning: $t: a finding inside assimp (not Gz): $artifacts/$f" >&2
-            continue
-        fi
         failed=1
-        echo "fuzz: $t FOUND A BUG (in $who); the report of its replay:" >&2
+        echo "fuzz: $t FOUND A BUG; the report of its replay:" >&2
         ASAN_OPTIONS=$asan timeout 120 "$bin" "${limits[@]}" "$artifacts/$f" 2>&1 |
             grep -v '^INFO:' | tail -n 40 >&2
         echo "fuzz: reproduce with: $bin $artifacts/$f" >&2
