@@ -132,8 +132,18 @@ uint64_t drawTriangleMode(const TriSetup& t, const DrawStateK& ds, const TileJob
 }
 
 template <class L> uint64_t renderTileKernel(const TileJob& tile) {
+    // A tile's triangles are a sparse, ascending subset of the frame's: each one's record
+    // (several cache lines) would be a miss to memory where small triangles are many, so the
+    // records a few triangles ahead are fetched while this one is drawn.
+    constexpr size_t kAhead = 4;
+    const auto prefetch = [&](size_t i) {
+        const char* p = reinterpret_cast<const char*>(&tile.tris[tile.ids[i]]);
+        for (size_t at = 0; at < sizeof(TriSetup); at += 64) __builtin_prefetch(p + at);
+    };
+    for (size_t i = 0; i < std::min(kAhead, tile.count); ++i) prefetch(i);
     uint64_t written = 0;
     for (size_t i = 0; i < tile.count; ++i) {
+        if (i + kAhead < tile.count) prefetch(i + kAhead);
         const TriSetup& t = tile.tris[tile.ids[i]];
         const DrawStateK& ds = tile.states[t.state];
         written += ds.depthTest ? drawTriangleMode<L, true>(t, ds, tile)
