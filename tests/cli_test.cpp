@@ -393,6 +393,23 @@ TEST_F(CliModels, BadModelsAreOneLineErrors) {
     expectFails(kModels / "invalid/readme.txt", ":2: expected an integer triangle count");
 }
 
+TEST_F(Cli, TheImporterIsFoundInAnInstalledLayout) {
+    // PREFIX/bin/gzrender finds PREFIX/libexec/gz/gz_import (no GZ_IMPORTER, and no gz_import
+    // next to it).
+    const fs::path prefix = dir_ / "prefix";
+    fs::create_directories(prefix / "bin");
+    fs::create_directories(prefix / "libexec/gz");
+    fs::copy_file(GZRENDER_PATH, prefix / "bin/gzrender");
+    fs::copy_file(GZ_IMPORT_PATH, prefix / "libexec/gz/gz_import");
+    write(dir_ / "square.obj", "v -1 -1 0\nv 1 -1 0\nv 1 1 0\nv -1 1 0\nf 1 2 3\nf 1 3 4\n");
+    const std::string s = script("m.scene", "initFrameSize 8 8\ndraw square.obj\nsave a.ppm\n");
+    const std::string cmd = "env -u GZ_IMPORTER " + quote((prefix / "bin/gzrender").string()) +
+                            " " + quote(s) + " --stats >" + quote((dir_ / "out.txt").string());
+    ASSERT_EQ(std::system(cmd.c_str()), 0);
+    const std::string out = readAll(dir_ / "out.txt");
+    EXPECT_EQ(parseFlatJson(out.substr(0, out.find('\n')))["triangles"], "2") << out;
+}
+
 TEST_F(Cli, AModelThatCrashesAssimpIsBadInput) {
     // glb_segv_null (a fuzz_mesh finding) makes assimp dereference a null pointer: gzrender
     // reports it as bad input, exit 1, and writes nothing.

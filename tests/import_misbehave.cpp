@@ -18,6 +18,7 @@
 #include <thread>
 #include <vector>
 
+#include <fcntl.h>
 #include <unistd.h>
 
 namespace {
@@ -82,6 +83,15 @@ int main(int argc, char** argv) {
         std::_Exit(7);
     } else if (mode == "hang") {
         for (;;) std::this_thread::sleep_for(std::chrono::seconds(1));
+    } else if (mode == "closed") { // no reply: the pipe closed, the process still running
+        ::close(reply);
+        for (;;) std::this_thread::sleep_for(std::chrono::seconds(1));
+    } else if (mode == "usage") { // what a gz_import of another protocol version does
+        std::_Exit(importer::kExitUsage);
+    } else if (mode == "fd200") { // whether descriptor 200 is open, as the triangle's x[1]
+        gz::Mesh m = triangle(request);
+        m.x[1] = ::fcntl(200, F_GETFD) != -1 ? 1.f : 0.f;
+        importer::writeMesh(reply, m);
     } else if (mode == "linger") { // a whole reply, then no exit
         importer::writeMesh(reply, triangle(request));
         for (;;) std::this_thread::sleep_for(std::chrono::seconds(1));
@@ -123,9 +133,9 @@ int main(int argc, char** argv) {
         gz::Mesh m = triangle(request);
         m.nx[0] = std::numeric_limits<float>::infinity();
         importer::writeMesh(reply, m);
-    } else if (mode == "huge") { // a header claiming 2^40 vertices
+    } else if (mode == "huge") { // a header claiming 2^31 vertices (80 GiB of them)
         std::vector<unsigned char> head = replyStart(triangle(request), 32);
-        const uint64_t vertices = uint64_t(1) << 40;
+        const uint64_t vertices = uint64_t(1) << 31;
         std::memcpy(head.data() + 16, &vertices, sizeof vertices);
         writeRaw(reply, head.data(), head.size());
     } else {

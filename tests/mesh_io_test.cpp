@@ -940,6 +940,20 @@ TEST(MeshImportProcess, TheImporterIsFoundNextToTheProgram) {
     EXPECT_EQ(fs::path(found), self.parent_path() / "gz_import");
 }
 
+// Sets an environment variable for the scope, then unsets it (also when an assertion fails).
+class ScopedEnv {
+  public:
+    ScopedEnv(const char* name, const std::string& value) : name_(name) {
+        setenv(name, value.c_str(), 1);
+    }
+    ~ScopedEnv() { unsetenv(name_); }
+    ScopedEnv(const ScopedEnv&) = delete;
+    ScopedEnv& operator=(const ScopedEnv&) = delete;
+
+  private:
+    const char* name_;
+};
+
 TEST(MeshImportProcess, AnImporterThatIsNotAProgramIsAnError) {
     TempDir dir;
     const fs::path cube = kMeshes / "cube.obj";
@@ -953,17 +967,34 @@ TEST(MeshImportProcess, AnImporterThatIsNotAProgramIsAnError) {
         << e;
     // The environment's choice, when there is no explicit one, is not second-guessed either.
     writeBytes(dir / "not_executable", "#!/bin/sh\n");
-    ASSERT_EQ(setenv("GZ_IMPORTER", (dir / "not_executable").c_str(), 1), 0);
-    EXPECT_EQ(gz::io::importerPath(), "");
-    e = expectErrorNaming(cube.string(), [&] { gz::io::loadMesh(cube.string(), kDefault); });
-    EXPECT_NE(e.find("GZ_IMPORTER " + (dir / "not_executable").string()), std::string::npos) << e;
-    ASSERT_EQ(setenv("GZ_IMPORTER", GZ_MISBEHAVE_PATH, 1), 0);
-    EXPECT_EQ(gz::io::importerPath(), GZ_MISBEHAVE_PATH);
-    const fs::path ok = dir / "env.obj";
-    writeBytes(ok, "ok\n");
-    EXPECT_EQ(gz::io::loadMesh(ok.string(), kDefault).vertexCount(), 3u); // the stand-in's triangle
-    ASSERT_EQ(unsetenv("GZ_IMPORTER"), 0);
+    {
+        ScopedEnv env("GZ_IMPORTER", (dir / "not_executable").string());
+        EXPECT_EQ(gz::io::importerPath(), "");
+        e = expectErrorNaming(cube.string(), [&] { gz::io::loadMesh(cube.string(), kDefault); });
+        EXPECT_NE(e.find("GZ_IMPORTER " + (dir / "not_executable").string()), std::string::npos)
+            << e;
+    }
+    {
+        ScopedEnv env("GZ_IMPORTER", GZ_MISBEHAVE_PATH);
+        EXPECT_EQ(gz::io::importerPath(), GZ_MISBEHAVE_PATH);
+        const fs::path ok = dir / "env.obj";
+        writeBytes(ok, "ok\n");
+        EXPECT_EQ(gz::io::loadMesh(ok.string(), kDefault).vertexCount(), 3u); // the stand-in's
+    }
     EXPECT_EQ(gz::io::loadMesh(cube.string(), kDefault).vertexCount(), 8u); // the real one again
+    // A program that cannot be run (executable, but neither a binary nor a script).
+    const fs::path junk = dir / "junk_program";
+    writeBytes(junk, std::string("\x01\x02junk", 6));
+    fs::permissions(junk, fs::perms::owner_all);
+    options.importer = junk.string();
+    e = expectErrorNaming(cube.string(),
+                          [&] { gz::io::loadMesh(cube.string(), kDefault, options); });
+    EXPECT_NE(e.find("cannot import: cannot run " + junk.string() + ": "), std::string::npos) << e;
+    // A gz_import of another protocol version (it exits 2 on a request it does not take).
+    e = misbehaving(dir, "usage", {});
+    EXPECT_NE(e.find("does not take this request (a gz_import of another Gz version?)"),
+              std::string::npos)
+        << e;
 }
 
 TEST(MeshImportProcess, TheRequestArrivesExactly) {
@@ -1022,7 +1053,7 @@ TEST(MeshImportProcess, HangsAreKilledAtTheDeadline) {
     TempDir dir;
     gz::io::ImportOptions options;
     options.seconds = 0.5;
-    for (const char* mode : {"hang", "stall", "linger"}) {
+    for (const char* mode : {"hang", "stall", "linger", "closed"}) {
         SCOPED_TRACE(mode);
         double seconds = 0;
         const std::string e = misbehaving(dir, mode, options, &seconds);
@@ -1103,16 +1134,84 @@ TEST(MeshImportProcess, AnAssimpCrashCostsTheCallerAnError) {
 }
 
 TEST(MeshImportProcess, ThreadsImportAtOnce) {
+    // Eight real imports alongside importers that crash, hang and reply garbage, all at once:
+    // each call gets its own result.
+    TempDir dir;
     const fs::path cube = kMeshes / "cube.obj";
     const gz::Mesh one = gz::io::loadMesh(cube.string(), kDefault);
+    for (const char* mode : {"segv", "hang", "garbage"})
+        writeBytes(dir / (std::string(mode) + ".obj"), mode);
+    gz::io::ImportOptions bad;
+    bad.importer = GZ_MISBEHAVE_PATH;
+    bad.seconds = 1;
     std::vector<gz::Mesh> meshes(8);
+    std::vector<std::string> errors(3);
     std::vector<std::thread> threads;
     for (gz::Mesh& m : meshes)
         threads.emplace_back([&] { m = gz::io::loadMesh(cube.string(), kDefault); });
+    int k = 0;
+    for (const char* mode : {"segv", "hang", "garbage"}) {
+        threads.emplace_back([&, mode, k] {
+            const fs::path file = dir / (std::string(mode) + ".obj");
+            try {
+                gz::io::loadMesh(file.string(), kDefault, bad);
+            } catch (const gz::Error& e) {
+                errors[size_t(k)] = e.what();
+            }
+        });
+        ++k;
+    }
     for (std::thread& t : threads) t.join();
     for (const gz::Mesh& m : meshes) {
         EXPECT_EQ(m.x, one.x);
         EXPECT_EQ(m.indices, one.indices);
+    }
+    EXPECT_NE(errors[0].find("crashed on this file (SIGSEGV)"), std::string::npos) << errors[0];
+    EXPECT_NE(errors[1].find("took longer than 1 s"), std::string::npos) << errors[1];
+    EXPECT_NE(errors[2].find("malformed (no reply header)"), std::string::npos) << errors[2];
+}
+
+TEST(MeshImportProcess, NoChildOrDescriptorIsLeftBehind) {
+    TempDir dir;
+    const auto openDescriptors = [] {
+        return std::distance(fs::directory_iterator("/proc/self/fd"), fs::directory_iterator());
+    };
+    // A descriptor of the caller's without close-on-exec must not reach the importer.
+    const int inherited = ::open("/dev/null", O_RDONLY);
+    ASSERT_GE(inherited, 0);
+    ASSERT_EQ(::dup2(inherited, 200), 200);
+    ::close(inherited);
+    const auto before = openDescriptors();
+    gz::io::ImportOptions options;
+    options.seconds = 0.3;
+    for (const char* mode : {"abort", "segv", "exit7", "hang", "closed", "linger", "garbage",
+                             "huge", "extra", "error"})
+        misbehaving(dir, mode, options);
+    const fs::path probe = dir / "fd200.obj";
+    writeBytes(probe, "fd200\n");
+    options.importer = GZ_MISBEHAVE_PATH;
+    EXPECT_EQ(gz::io::loadMesh(probe.string(), kDefault, options).x[1], 0.f)
+        << "the importer inherited descriptor 200";
+    EXPECT_EQ(openDescriptors(), before);
+    errno = 0;
+    EXPECT_EQ(::waitpid(-1, nullptr, WNOHANG), -1) << "a child is left behind";
+    EXPECT_EQ(errno, ECHILD);
+    ::close(200);
+}
+
+TEST(MeshImportProcess, OnlyRegularFilesAreRead) {
+    // A FIFO would block the open for ever; a directory is no mesh either.
+    TempDir dir;
+    const fs::path fifo = dir / "pipe.obj";
+    ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+    fs::create_directory(dir / "folder.ply");
+    for (const fs::path& p : {fifo, dir / "folder.ply", dir / "pipe.tris"}) {
+        if (p.extension() == ".tris") {
+            ASSERT_EQ(::mkfifo(p.c_str(), 0600), 0);
+        }
+        const std::string e =
+            expectErrorNaming(p.string(), [&] { gz::io::loadMesh(p.string(), kDefault); });
+        EXPECT_EQ(e, p.string() + ": cannot read: not a regular file");
     }
 }
 

@@ -4,7 +4,8 @@
 // which assimp crashes, hangs or runs out of memory ends this process, not the caller's. The
 // command line and the reply are described in engine/src/import_process.h.
 //
-// Exit status: 0 after a reply (a mesh or an error), 3 out of memory, 2 a bad command line.
+// Exit status: 0 after a reply (a mesh or an error), 3 out of memory, 2 a command line it does
+// not take (another protocol version, or not run by loadMesh).
 #include "assimp_import.h"
 #include "import_process.h"
 
@@ -19,9 +20,8 @@ int main(int argc, char** argv) {
     namespace importer = gz::io::importer;
     importer::Request request;
     if (!importer::parseRequest(argc, argv, request)) {
-        std::fprintf(
-            stderr,
-            "usage: gz_import MEMORY_BYTES SECONDS R G B A PATH (run by gz::io::loadMesh)\n");
+        std::fprintf(stderr, "usage: gz_import GZIMPORT1 MEMORY_BYTES SECONDS R G B A PATH (run by "
+                             "gz::io::loadMesh)\n");
         return importer::kExitUsage;
     }
     const int reply = importer::takeReplyChannel();

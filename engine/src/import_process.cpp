@@ -18,7 +18,9 @@
 #include <fcntl.h>
 #include <poll.h>
 #include <spawn.h>
+#include <sys/prctl.h>
 #include <sys/resource.h>
+#include <sys/syscall.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -92,40 +94,100 @@ Read readAll(int fd, void* data, size_t size, Clock::time_point deadline) {
     return Read::Done;
 }
 
-// A started gz_import: killed (if still running) and reaped however the parent leaves.
+// A started gz_import: killed (if still running) and reaped however the parent leaves. Held
+// by a pidfd where the kernel has them (Linux 5.3), so that neither a signal nor the wait can
+// reach another process should someone else reap the child, and so that its exit can be
+// awaited under the deadline.
 class Child {
   public:
-    Child(pid_t pid, int fd) : pid_(pid), fd_(fd) {}
+    Child(pid_t pid, int fd) : pid_(pid), pidfd_(openPidfd(pid)), fd_(fd) {}
     Child(const Child&) = delete;
     Child& operator=(const Child&) = delete;
     ~Child() {
         if (fd_ >= 0) ::close(fd_);
         if (pid_ > 0) {
-            ::kill(pid_, SIGKILL);
-            reap();
+            kill();
+            siginfo_t info;
+            reap(info);
         }
+        if (pidfd_ >= 0) ::close(pidfd_);
     }
     int fd() const { return fd_; }
-    void kill() { ::kill(pid_, SIGKILL); }
-    // Closes the pipe and waits for the child to end: its wait status, or -1 when the caller's
-    // process reaps children itself (SIGCHLD ignored).
-    int wait() {
+    void kill() {
+#ifdef SYS_pidfd_send_signal
+        if (pidfd_ >= 0) {
+            ::syscall(SYS_pidfd_send_signal, pidfd_, SIGKILL, nullptr, 0);
+            return;
+        }
+#endif
+        ::kill(pid_, SIGKILL);
+    }
+    // How the child ended. `known` is false when that cannot be told (the caller's process
+    // reaps children itself, as with SIGCHLD ignored).
+    struct Ended {
+        bool known = false, late = false;
+        int exitCode = -1, signal = 0;
+    };
+    // Closes the pipe and waits for the child to end, killing it at the deadline (`late`).
+    Ended wait(Clock::time_point deadline) {
         ::close(fd_);
         fd_ = -1;
-        const int status = reap();
+        Ended ended;
+        ended.late = !exitsBy(deadline);
+        if (ended.late) kill();
+        siginfo_t info{};
+        if (reap(info)) {
+            ended.known = true;
+            if (info.si_code == CLD_EXITED)
+                ended.exitCode = info.si_status;
+            else
+                ended.signal = info.si_status;
+        }
         pid_ = 0;
-        return status;
+        return ended;
+    }
+    // Kills the child and waits for it.
+    void end() {
+        kill();
+        wait(Clock::now());
     }
 
   private:
-    int reap() {
-        int status = 0;
-        pid_t r;
-        do r = ::waitpid(pid_, &status, 0);
+    static int openPidfd(pid_t pid) {
+#ifdef SYS_pidfd_open
+        return int(::syscall(SYS_pidfd_open, pid, 0));
+#else
+        return -1;
+#endif
+    }
+    // Whether the child has ended (or cannot be waited for) by the deadline.
+    bool exitsBy(Clock::time_point deadline) {
+        for (;;) {
+            const auto left = std::chrono::ceil<std::chrono::milliseconds>(deadline - Clock::now());
+            if (left.count() <= 0) return false;
+            if (pidfd_ >= 0) {
+                pollfd pfd{pidfd_, POLLIN, 0};
+                const int ready = ::poll(&pfd, 1, int(std::min<int64_t>(left.count(), 1 << 30)));
+                if (ready < 0 && errno == EINTR) continue;
+                return ready != 0;
+            }
+            siginfo_t info{};
+            if (::waitid(P_PID, id_t(pid_), &info, WEXITED | WNOHANG | WNOWAIT) != 0)
+                return errno != EINTR;
+            if (info.si_pid == pid_) return true;
+            std::this_thread::sleep_for(std::chrono::milliseconds(1));
+        }
+    }
+    bool reap(siginfo_t& info) {
+        int r;
+        do
+            r = pidfd_ >= 0 ? ::waitid(P_PIDFD, id_t(pidfd_), &info, WEXITED)
+                            : ::waitid(P_PID, id_t(pid_), &info, WEXITED);
         while (r < 0 && errno == EINTR);
-        return r == pid_ ? status : -1;
+        return r == 0 && info.si_pid != 0;
     }
     pid_t pid_;
+    int pidfd_;
     int fd_;
 };
 
@@ -169,7 +231,8 @@ bool allFinite(const std::vector<float>& v) {
 // --- The child's side -----------------------------------------------------------------------
 
 bool parseRequest(int argc, char** argv, Request& request) {
-    if (argc != 8) return false;
+    if (argc != 9 || std::strcmp(argv[1], kProtocol) != 0) return false;
+    ++argv; // the rest as before the protocol word
     char* end = nullptr;
     errno = 0;
     const unsigned long long memory = std::strtoull(argv[1], &end, 10);
@@ -195,12 +258,20 @@ void limitThisProcess(const Request& request) {
         limit.rlim_max = std::min(limit.rlim_max, value + (resource == RLIMIT_CPU ? 1 : 0));
         ::setrlimit(resource, &limit);
     };
+    lower(RLIMIT_CORE, 0); // a crash inside assimp is expected here, and no one's to debug
+#ifdef __linux__
+    // Gone with the thread that started it (which waits for it): no orphan keeps parsing.
+    const pid_t parent = ::getppid();
+    ::prctl(PR_SET_PDEATHSIG, SIGKILL);
+    if (::getppid() != parent) std::_Exit(kExitUsage);
+#endif
     if (request.seconds > 0)
         lower(RLIMIT_CPU, rlim_t(std::ceil(std::min(request.seconds, 1e9))) + 1);
     if (request.memoryBytes == 0) return;
 #ifdef GZ_ASAN
-    // Resident memory, checked every millisecond: an allocation loop may overshoot by what it
-    // touches in that time.
+    // Resident memory, checked every 10 ms: an allocation loop may overshoot by what it
+    // touches in that time. (A single huge allocation fails in the sanitizer's allocator
+    // first: its report ends the process, exit status 1 or SIGABRT.)
     const uint64_t limit = request.memoryBytes;
     std::thread([limit] {
         const long page = ::sysconf(_SC_PAGESIZE);
@@ -209,7 +280,7 @@ void limitThisProcess(const Request& request) {
             uint64_t size = 0, resident = 0;
             if (statm >> size >> resident && resident * uint64_t(page) > limit)
                 std::_Exit(kExitOutOfMemory);
-            std::this_thread::sleep_for(std::chrono::milliseconds(1));
+            std::this_thread::sleep_for(std::chrono::milliseconds(10));
         }
     }).detach();
 #else
@@ -251,8 +322,10 @@ Mesh run(const std::string& program, const Request& request) {
         return Error(path + ": cannot import: " + why);
     };
 
-    std::vector<std::string> args = {program, std::to_string(request.memoryBytes),
-                                     seconds(request.seconds)};
+    char secondsText[32];
+    std::snprintf(secondsText, sizeof secondsText, "%.17g", request.seconds);
+    std::vector<std::string> args = {program, kProtocol, std::to_string(request.memoryBytes),
+                                     secondsText};
     for (int k = 0; k < 4; ++k) {
         char text[64];
         std::snprintf(text, sizeof text, "%a", double(request.color[k]));
@@ -269,6 +342,10 @@ Mesh run(const std::string& program, const Request& request) {
     posix_spawn_file_actions_init(&actions);
     posix_spawn_file_actions_adddup2(&actions, fds[1], STDOUT_FILENO);
     posix_spawn_file_actions_addopen(&actions, STDIN_FILENO, "/dev/null", O_RDONLY, 0);
+#if defined(__GLIBC__) && (__GLIBC__ > 2 || (__GLIBC__ == 2 && __GLIBC_MINOR__ >= 34))
+    // None of the caller's other descriptors reach a process that parses hostile files.
+    posix_spawn_file_actions_addclosefrom_np(&actions, STDERR_FILENO + 1);
+#endif
     // What the importer prints (a sanitizer's report of a crash inside assimp) would break the
     // caller's one-line errors; GZ_IMPORTER_STDERR=1 lets it through, for debugging.
     if (const char* keep = std::getenv("GZ_IMPORTER_STDERR"); !keep || std::strcmp(keep, "1") != 0)
@@ -279,9 +356,9 @@ Mesh run(const std::string& program, const Request& request) {
     posix_spawnattr_init(&attr);
     sigset_t none, defaults;
     sigemptyset(&none);
-    sigemptyset(&defaults);
-    for (int sig : {SIGPIPE, SIGINT, SIGTERM, SIGSEGV, SIGABRT, SIGBUS, SIGXCPU})
-        sigaddset(&defaults, sig);
+    sigfillset(&defaults);
+    sigdelset(&defaults, SIGKILL);
+    sigdelset(&defaults, SIGSTOP);
     posix_spawnattr_setsigmask(&attr, &none);
     posix_spawnattr_setsigdefault(&attr, &defaults);
     posix_spawnattr_setflags(&attr, POSIX_SPAWN_SETSIGMASK | POSIX_SPAWN_SETSIGDEF);
@@ -299,34 +376,36 @@ Mesh run(const std::string& program, const Request& request) {
     const auto deadline =
         Clock::now() + std::chrono::duration_cast<Clock::duration>(
                            std::chrono::duration<double>(std::min(request.seconds, 1e9)));
+    const auto tooLong = [&] {
+        return fail("the importer took longer than " + seconds(request.seconds) +
+                    " s (gz::io::ImportOptions::seconds)");
+    };
     // Why the reply stopped short: a deadline, a crash, a limit.
     const auto cutShort = [&](Read read) -> Error {
         if (read == Read::Timeout) {
-            child.kill();
-            child.wait();
-            return fail("the importer took longer than " + seconds(request.seconds) +
-                        " s (gz::io::ImportOptions::seconds)");
+            child.end();
+            return tooLong();
         }
-        const int status = child.wait();
-        const std::string memory = "the importer ran out of memory (limit " +
-                                   megabytes(request.memoryBytes) +
-                                   " MB, gz::io::ImportOptions::memoryBytes)";
-        if (status != -1 && WIFSIGNALED(status)) {
-            if (WTERMSIG(status) == SIGXCPU)
-                return fail("the importer used more than its CPU time (" +
-                            seconds(request.seconds) + " s, gz::io::ImportOptions::seconds)");
-            return fail("the importer crashed on this file (" + signalName(WTERMSIG(status)) + ")");
-        }
-        if (status != -1 && WIFEXITED(status) && WEXITSTATUS(status) == kExitOutOfMemory)
-            return fail(memory);
-        if (status != -1 && WIFEXITED(status) && WEXITSTATUS(status) != 0)
+        const Child::Ended ended = child.wait(deadline);
+        if (ended.late) return tooLong();
+        if (ended.known && ended.signal == SIGXCPU)
+            return fail("the importer used more than its CPU time (" + seconds(request.seconds) +
+                        " s, gz::io::ImportOptions::seconds)");
+        if (ended.known && ended.signal != 0)
+            return fail("the importer crashed on this file (" + signalName(ended.signal) + ")");
+        if (ended.known && ended.exitCode == kExitOutOfMemory)
+            return fail("the importer ran out of memory (limit " + megabytes(request.memoryBytes) +
+                        " MB, gz::io::ImportOptions::memoryBytes)");
+        if (ended.known && ended.exitCode == kExitUsage)
+            return fail("the importer " + program +
+                        " does not take this request (a gz_import of another Gz version?)");
+        if (ended.known && ended.exitCode != 0)
             return fail("the importer failed on this file (exit status " +
-                        std::to_string(WEXITSTATUS(status)) + ")");
+                        std::to_string(ended.exitCode) + ")");
         return fail("the importer's reply is cut short");
     };
     const auto malformed = [&](const std::string& what) -> Error {
-        child.kill();
-        child.wait();
+        child.end();
         return fail("the importer's reply is malformed (" + what + ")");
     };
 
@@ -336,7 +415,7 @@ Mesh run(const std::string& program, const Request& request) {
         const Read r = readAll(child.fd(), &extra, 1, deadline);
         if (r == Read::Timeout) throw cutShort(r);
         if (r == Read::Done) throw malformed(std::string("bytes after ") + what);
-        child.wait();
+        if (child.wait(deadline).late) throw tooLong();
     };
 
     ReplyHeader header;
@@ -361,8 +440,8 @@ Mesh run(const std::string& program, const Request& request) {
     if (header.status != Status::Mesh) throw malformed("an unknown status");
     // The child could not have held more than its memory limit.
     const uint64_t memory = request.memoryBytes ? request.memoryBytes : UINT64_MAX;
-    if (header.vertices > UINT32_MAX || header.vertices > memory / kBytesPerVertex ||
-        header.indices > memory / sizeof(uint32_t))
+    if (header.vertices > UINT32_MAX || header.indices > memory / sizeof(uint32_t) ||
+        header.vertices > (memory - header.indices * sizeof(uint32_t)) / kBytesPerVertex)
         throw malformed("counts beyond the importer's memory");
     try {
         mesh.reserve(header.vertices);
@@ -371,8 +450,7 @@ Mesh run(const std::string& program, const Request& request) {
             a->resize(header.vertices);
         mesh.indices.resize(header.indices);
     } catch (const std::bad_alloc&) {
-        child.kill();
-        child.wait();
+        child.end();
         throw fail("out of memory for " + std::to_string(header.vertices) + " vertices");
     }
     for (std::vector<float>* a : {&mesh.x, &mesh.y, &mesh.z, &mesh.nx, &mesh.ny, &mesh.nz, &mesh.r,

@@ -8,8 +8,10 @@
 // the deadline passes, and trusts nothing in the reply it has not checked.
 //
 // The child's stdin and stderr are /dev/null (stderr is the caller's with GZ_IMPORTER_STDERR=1).
-// Command line: gz_import MEMORY_BYTES SECONDS R G B A PATH (decimal integer, then hexadecimal
-// floats as printf's %a writes them, so the default color arrives bit for bit).
+// Command line: gz_import GZIMPORT1 MEMORY_BYTES SECONDS R G B A PATH: the protocol's name and
+// version (a gz_import of another version exits 2), a decimal integer, a decimal double
+// (%.17g), then hexadecimal floats as printf's %a writes them, so the default color arrives bit
+// for bit.
 // Reply: a ReplyHeader, then for a mesh its ten attribute arrays (x y z nx ny nz r g b a) of
 // `vertices` floats each and `indices` uint32_t values, for an error `messageBytes` of text.
 // Host byte order: both ends run on one machine.
@@ -24,6 +26,8 @@
 #include <glm/glm.hpp>
 
 namespace gz::io::importer {
+
+constexpr const char* kProtocol = "GZIMPORT1";
 
 struct Request {
     std::string path;
@@ -41,7 +45,8 @@ constexpr int kExitUsage = 2;
 
 bool parseRequest(int argc, char** argv, Request& request);
 
-// Limits this process: address space at request.memoryBytes (setrlimit; under AddressSanitizer,
+// Limits this process: no core dumps, killed with the thread that started it (Linux), address
+// space at request.memoryBytes (setrlimit; under AddressSanitizer,
 // whose shadow memory needs terabytes of address space, a thread that ends the process when its
 // resident memory passes the limit instead) and CPU time at the deadline plus a second, so that
 // a child whose parent died cannot spin for ever.

@@ -644,9 +644,13 @@ bool isSeedFormat(const std::string& path) {
 
 Mesh loadMesh(const std::string& path, const glm::vec4& defaultColor,
               const ImportOptions& options) {
+    // A FIFO or a device would block the open or the read: files only.
+    std::error_code ec;
+    if (const auto type = std::filesystem::status(path, ec).type();
+        !ec && type != std::filesystem::file_type::regular)
+        throw Error(path + ": cannot read: not a regular file");
     if (isSeedFormat(path)) return loadTris(path);
     // Readability first, so a missing file reads the same as for the seed format.
-    std::error_code ec;
     const uint64_t size = std::filesystem::file_size(path, ec);
     if (std::FILE* f = std::fopen(path.c_str(), "rb")) {
         std::fclose(f);

@@ -35,15 +35,22 @@ bool isSeedFormat(const std::string& path);
 // is checked for what is known to throw assimp off (PLY headers and face lists, element counts
 // the file cannot hold), which then gets an error saying what is wrong. Safe to call from
 // several threads at once (each call runs its own gz_import); seed-format files are read here,
-// in this process.
+// in this process. Only regular files are read (a FIFO would block). The importer gets none of
+// the caller's descriptors, no core dumps, and dies with the calling thread; it is waited for
+// by its pidfd, so a caller that reaps children itself (SIGCHLD ignored) still gets an error for
+// a crash, only a vaguer one ("the importer's reply is cut short"). In a build with
+// AddressSanitizer a crash can end the importer through the sanitizer's report instead
+// ("the importer failed on this file (exit status 1)", or SIGABRT).
 Mesh loadMesh(const std::string& path, const glm::vec4& defaultColor);
 
 // Where and within which limits loadMesh runs the importer.
 struct ImportOptions {
     // The gz_import program. Empty: $GZ_IMPORTER when set, else gz_import in the running
     // program's folder, else ../libexec/gz/gz_import from there, else the one `cmake --install`
-    // puts in CMAKE_INSTALL_PREFIX/libexec/gz as configured when Gz was built. A project that
-    // installs Gz elsewhere can pass $<TARGET_FILE:Gz::import> (the package's imported target).
+    // puts in CMAKE_INSTALL_PREFIX/libexec/gz as configured when Gz was built. A program that
+    // ships should install gz_import with itself (e.g. `install(PROGRAMS
+    // $<TARGET_FILE:Gz::import> DESTINATION libexec/gz)` beside bin/); a program run where it
+    // is built may pass $<TARGET_FILE:Gz::import> itself (the package's imported target).
     std::string importer;
     // Wall-clock limit on one import, in seconds; 0: 30 s plus 1 s per MB of file. The importer
     // is killed when it passes.
