@@ -4,8 +4,8 @@
 // Produces: the tile's depth and colors, stamp by stamp. Per triangle, each edge is classified
 // once against the covered stamp region in int64 (all-out: skip the triangle; all-in: drop the
 // edge); the remaining edges are stepped in int32 lanes. A wide step covers L::size lanes of a
-// 4x2 stamp: the depth test, interpolation, normalization, lighting and store all run on the
-// whole step under its mask.
+// 4x2 stamp: the depth test and interpolation run on the whole step under its mask; Phong steps
+// then wait in a FragmentQueue, which normalizes, lights and stores them in submission order.
 
 // Five half-planes per triangle and tile: the three edges and the frame's right and bottom
 // borders (stamps at the border reach past it). Each: value = a*px + b*py + c, covered if >= 0.
@@ -21,8 +21,60 @@ inline typename L::F evalPlane(const Plane& p, typename L::F fx, typename L::F f
     return L::madd(F(p.dy), fy, L::madd(F(p.dx), fx, F(p.a0)));
 }
 
+// Phong steps between raster and lighting. Fused into one loop, the raster's edge, plane and
+// varying state and the lighting's competed for registers (the loop spilled); apart, each loop
+// keeps its own. Steps of one draw state wait here in submission order and are lit when the
+// queue is full, when the next triangle has another state, and at the end of the tile, so
+// every pixel's writes keep their order. The depth test is done before a step is queued.
+template <class L> struct FragmentQueue {
+    static constexpr int kSteps = 32;
+    enum Field : int { kQR, kQG, kQB, kQA, kQNx, kQNy, kQNz, kQEx, kQEy, kQEz, kQCover, kFields };
+    alignas(64) float v[kSteps][kFields][L::size];
+    StampData* stamp[kSteps];
+    int lane[kSteps];
+    const DrawStateK* state = nullptr;
+    int count = 0;
+};
+
+template <class L, bool Perspective> void lightQueued(FragmentQueue<L>& q) {
+    using F = typename L::F;
+    using Q = FragmentQueue<L>;
+    const ShadeParams& sp = q.state->shade;
+    for (int i = 0; i < q.count; ++i) {
+        const auto field = [&](int k) { return L::load(q.v[i][k]); };
+        F r = field(Q::kQR), g = field(Q::kQG), bl = field(Q::kQB);
+        F nx = field(Q::kQNx), ny = field(Q::kQNy), nz = field(Q::kQNz);
+        normalize3<L>(nx, ny, nz);
+        F vx(0.f), vy(0.f), vz(1.f);
+        if constexpr (Perspective) {
+            vx = F(0.f) - field(Q::kQEx);
+            vy = F(0.f) - field(Q::kQEy);
+            vz = F(0.f) - field(Q::kQEz);
+            normalize3<L>(vx, vy, vz);
+        }
+        lightPhong<L, Perspective>(sp, nx, ny, nz, vx, vy, vz, r, g, bl);
+        const auto mask = field(Q::kQCover) > F(0.f);
+        StampData& st = *q.stamp[i];
+        const int lane = q.lane[i];
+        L::store(st.r + lane, L::select(mask, r, L::load(st.r + lane)));
+        L::store(st.g + lane, L::select(mask, g, L::load(st.g + lane)));
+        L::store(st.b + lane, L::select(mask, bl, L::load(st.b + lane)));
+        L::store(st.a + lane, L::select(mask, field(Q::kQA), L::load(st.a + lane)));
+    }
+    q.count = 0;
+}
+
+template <class L> void lightQueued(FragmentQueue<L>& q) {
+    if (q.count == 0) return;
+    if (q.state->perspective)
+        lightQueued<L, true>(q);
+    else
+        lightQueued<L, false>(q);
+}
+
 template <class L, bool DepthTest, FragMode Mode, bool Perspective>
-uint64_t drawTriangle(const TriSetup& t, const DrawStateK& ds, const TileJob& tile) {
+uint64_t drawTriangle(const TriSetup& t, const DrawStateK& ds, const TileJob& tile,
+                      FragmentQueue<L>& queue) {
     using F = typename L::F;
     using I = typename L::I;
     constexpr int W = L::size;
@@ -97,24 +149,24 @@ uint64_t drawTriangle(const TriSetup& t, const DrawStateK& ds, const TileJob& ti
                 auto varying = [&](int k) {
                     return L::madd(b2, F(t.d2[k]), L::madd(b1, F(t.d1[k]), F(t.v0[k])));
                 };
-                F r = varying(kR), g = varying(kG), bl = varying(kB), al = varying(kA);
-                if constexpr (Mode == FragMode::Phong) {
-                    F nx = varying(kNx), ny = varying(kNy), nz = varying(kNz);
-                    normalize3<L>(nx, ny, nz);
-                    F vx(0.f), vy(0.f), vz(1.f);
-                    if constexpr (Perspective) {
-                        vx = F(0.f) - varying(kEx);
-                        vy = F(0.f) - varying(kEy);
-                        vz = F(0.f) - varying(kEz);
-                        normalize3<L>(vx, vy, vz);
-                    }
-                    lightPhong<L, Perspective>(ds.shade, nx, ny, nz, vx, vy, vz, r, g, bl);
-                }
-                L::store(st.r + lane, L::select(mask, r, L::load(st.r + lane)));
-                L::store(st.g + lane, L::select(mask, g, L::load(st.g + lane)));
-                L::store(st.b + lane, L::select(mask, bl, L::load(st.b + lane)));
-                L::store(st.a + lane, L::select(mask, al, L::load(st.a + lane)));
                 written += uint64_t(L::count(mask));
+                if constexpr (Mode == FragMode::Phong) {
+                    using Q = FragmentQueue<L>;
+                    if (queue.count == Q::kSteps) lightQueued<L, Perspective>(queue);
+                    float(*v)[L::size] = queue.v[queue.count];
+                    for (int k : {kR, kG, kB, kA, kNx, kNy, kNz}) L::store(v[k], varying(k));
+                    if constexpr (Perspective)
+                        for (int k : {kEx, kEy, kEz}) L::store(v[k], varying(k));
+                    L::store(v[Q::kQCover], L::select(mask, F(1.f), F(0.f)));
+                    queue.stamp[queue.count] = &st;
+                    queue.lane[queue.count] = lane;
+                    ++queue.count;
+                    continue;
+                }
+                L::store(st.r + lane, L::select(mask, varying(kR), L::load(st.r + lane)));
+                L::store(st.g + lane, L::select(mask, varying(kG), L::load(st.g + lane)));
+                L::store(st.b + lane, L::select(mask, varying(kB), L::load(st.b + lane)));
+                L::store(st.a + lane, L::select(mask, varying(kA), L::load(st.a + lane)));
             }
             for (int e = 0; e < kRasterEdges; ++e) value[e] += a[e] * limits::kStampW;
         }
@@ -124,11 +176,13 @@ uint64_t drawTriangle(const TriSetup& t, const DrawStateK& ds, const TileJob& ti
 }
 
 template <class L, bool DepthTest>
-uint64_t drawTriangleMode(const TriSetup& t, const DrawStateK& ds, const TileJob& tile) {
+uint64_t drawTriangleMode(const TriSetup& t, const DrawStateK& ds, const TileJob& tile,
+                          FragmentQueue<L>& queue) {
     if (ds.mode == FragMode::Color)
-        return drawTriangle<L, DepthTest, FragMode::Color, false>(t, ds, tile);
-    if (ds.perspective) return drawTriangle<L, DepthTest, FragMode::Phong, true>(t, ds, tile);
-    return drawTriangle<L, DepthTest, FragMode::Phong, false>(t, ds, tile);
+        return drawTriangle<L, DepthTest, FragMode::Color, false>(t, ds, tile, queue);
+    if (ds.perspective)
+        return drawTriangle<L, DepthTest, FragMode::Phong, true>(t, ds, tile, queue);
+    return drawTriangle<L, DepthTest, FragMode::Phong, false>(t, ds, tile, queue);
 }
 
 template <class L> uint64_t renderTileKernel(const TileJob& tile) {
@@ -140,14 +194,20 @@ template <class L> uint64_t renderTileKernel(const TileJob& tile) {
         const char* p = reinterpret_cast<const char*>(&tile.tris[tile.ids[i]]);
         for (size_t at = 0; at < sizeof(TriSetup); at += 64) __builtin_prefetch(p + at);
     };
-    for (size_t i = 0; i < std::min(kAhead, tile.count); ++i) prefetch(i);
+    for (size_t i = 0; i < kAhead && i < tile.count; ++i) prefetch(i);
+    FragmentQueue<L> queue;
     uint64_t written = 0;
     for (size_t i = 0; i < tile.count; ++i) {
         if (i + kAhead < tile.count) prefetch(i + kAhead);
         const TriSetup& t = tile.tris[tile.ids[i]];
         const DrawStateK& ds = tile.states[t.state];
-        written += ds.depthTest ? drawTriangleMode<L, true>(t, ds, tile)
-                                : drawTriangleMode<L, false>(t, ds, tile);
+        if (queue.state != &ds) {
+            lightQueued<L>(queue);
+            queue.state = &ds;
+        }
+        written += ds.depthTest ? drawTriangleMode<L, true>(t, ds, tile, queue)
+                                : drawTriangleMode<L, false>(t, ds, tile, queue);
     }
+    lightQueued<L>(queue);
     return written;
 }
