@@ -11,6 +11,9 @@
 // borders (stamps at the border reach past it). Each: value = a*px + b*py + c, covered if >= 0.
 inline constexpr int kRasterEdges = 5;
 
+// From how many stamp columns on a triangle's rows are narrowed to the stamps its edges reach.
+inline constexpr int kSpanColumns = 3;
+
 // Integer min/max of this ISA's own (std::min/max instantiations would be shared between ISAs).
 inline constexpr int64_t minI(int64_t a, int64_t b) { return a < b ? a : b; }
 inline constexpr int64_t maxI(int64_t a, int64_t b) { return a > b ? a : b; }
@@ -115,14 +118,33 @@ uint64_t drawTriangle(const TriSetup& t, const DrawStateK& ds, const TileJob& ti
 
     const F refX(t.refX), refY(t.refY);
     uint64_t written = 0;
-    int32_t rowValue[kRasterEdges];
-    for (int e = 0; e < kRasterEdges; ++e) rowValue[e] = e0[e];
+    const int lastColumn = (x1 - x0) / limits::kStampW;
     for (int sy = y0; sy <= y1; sy += limits::kStampH) {
+        int32_t rowValue[kRasterEdges]; // at the row's first stamp
+        for (int e = 0; e < kRasterEdges; ++e) rowValue[e] = e0[e] + b[e] * (sy - y0);
+        // The stamp columns of this row that each edge leaves possibly covered: where its value
+        // at the better of the row's pixel rows reaches 0 (exact per edge; the lanes decide).
+        // Narrow bounds are cheaper to test stamp by stamp than to divide.
+        int first = 0, last = lastColumn;
+        for (int e = 0; e < kRasterEdges && lastColumn >= kSpanColumns; ++e) {
+            const int64_t best = int64_t(rowValue[e]) + maxI(b[e], 0) * (limits::kStampH - 1);
+            if (a[e] == 0) {
+                if (best < 0) last = -1;
+            } else if (a[e] > 0) {
+                if (best < 0)
+                    first = int(maxI(first, ((a[e] - 1 - best) / a[e]) / limits::kStampW));
+            } else {
+                last = best < 0 ? -1 : int(minI(last, (best / -a[e]) / limits::kStampW));
+            }
+        }
+        if (first > last) continue;
         int32_t value[kRasterEdges];
-        for (int e = 0; e < kRasterEdges; ++e) value[e] = rowValue[e];
+        for (int e = 0; e < kRasterEdges; ++e)
+            value[e] = rowValue[e] + a[e] * (first * limits::kStampW);
         StampData* row =
             tile.stamps + ((sy - tile.y0) / limits::kStampH) * limits::kStampsPerTileRow;
-        for (int sx = x0; sx <= x1; sx += limits::kStampW) {
+        for (int sx = x0 + first * limits::kStampW; sx <= x0 + last * limits::kStampW;
+             sx += limits::kStampW) {
             StampData& st = row[(sx - tile.x0) / limits::kStampW];
             for (int step = 0; step < steps; ++step) {
                 const int lane = step * W;
@@ -170,7 +192,6 @@ uint64_t drawTriangle(const TriSetup& t, const DrawStateK& ds, const TileJob& ti
             }
             for (int e = 0; e < kRasterEdges; ++e) value[e] += a[e] * limits::kStampW;
         }
-        for (int e = 0; e < kRasterEdges; ++e) rowValue[e] += b[e] * limits::kStampH;
     }
     return written;
 }
