@@ -371,6 +371,16 @@ TEST_P(RasterTest, WatertightJitteredGridMixedWinding) {
     expectEachPixelOnce(64, 48, jitteredGrid(64, 48, 9, 7, 0.3, Snap::None, 3, true));
 }
 
+// Cells of about 50x40 pixels over several 64-pixel tiles: each row of such a triangle is
+// first narrowed to the stamp columns its edges reach (raster.inl), and no covered stamp may be
+// left out, including where an edge runs exactly through pixel centers.
+TEST_P(RasterTest, WatertightLargeCells) {
+    expectEachPixelOnce(301, 157, jitteredGrid(301, 157, 6, 4, 0.4, Snap::None, 21, false));
+    expectEachPixelOnce(301, 157, jitteredGrid(301, 157, 6, 4, 0.4, Snap::None, 22, true));
+    expectEachPixelOnce(301, 157, jitteredGrid(301, 157, 6, 4, 0.3, Snap::PixelCenter, 23, true));
+    expectEachPixelOnce(301, 157, jitteredGrid(301, 157, 5, 5, 0.0, Snap::PixelCenter, 24, false));
+}
+
 // A regular grid of pixel centers: 10x8-pixel cells from (-1.5, -1.5), so every horizontal and
 // vertical edge runs along a row or column of pixel centers and the diagonals (slope 4/5) pass
 // through a pixel center every 5 columns: the top-left rule alone decides those pixels.
