@@ -126,18 +126,20 @@ uint64_t drawTriangle(const TriSetup& t, const DrawStateK& ds, const TileJob& ti
         // at the better of the row's pixel rows reaches 0 (exact per edge; the lanes decide).
         // Narrow bounds are cheaper to test stamp by stamp than to divide.
         int first = 0, last = lastColumn;
-        for (int e = 0; e < kRasterEdges && lastColumn >= kSpanColumns; ++e) {
-            const int64_t best = int64_t(rowValue[e]) + maxI(b[e], 0) * (limits::kStampH - 1);
-            if (a[e] == 0) {
-                if (best < 0) last = -1;
-            } else if (a[e] > 0) {
-                if (best < 0)
-                    first = int(maxI(first, ((a[e] - 1 - best) / a[e]) / limits::kStampW));
-            } else {
-                last = best < 0 ? -1 : int(minI(last, (best / -a[e]) / limits::kStampW));
+        if (lastColumn >= kSpanColumns) {
+            for (int e = 0; e < kRasterEdges; ++e) {
+                const int64_t best = int64_t(rowValue[e]) + maxI(b[e], 0) * (limits::kStampH - 1);
+                if (a[e] == 0) {
+                    if (best < 0) last = -1;
+                } else if (a[e] > 0) {
+                    if (best < 0) // first pixel column: ceil(-best / a)
+                        first = int(maxI(first, ((a[e] - 1 - best) / a[e]) / limits::kStampW));
+                } else { // last pixel column: floor(best / -a)
+                    last = best < 0 ? -1 : int(minI(last, (best / -a[e]) / limits::kStampW));
+                }
             }
+            if (first > last) continue;
         }
-        if (first > last) continue;
         int32_t value[kRasterEdges];
         for (int e = 0; e < kRasterEdges; ++e)
             value[e] = rowValue[e] + a[e] * (first * limits::kStampW);
