@@ -16,9 +16,6 @@ namespace gz::io {
 // ".obj" for "dir/Model.OBJ"; "" without an extension.
 std::string lowerExtension(const std::string& path);
 
-// Importer messages may span lines; gz::Error messages are one line.
-std::string oneLine(std::string s);
-
 // Whether assimp has an importer for files with extension `ext` (lower case, with the dot).
 bool assimpReadsExtension(const std::string& ext);
 

@@ -34,6 +34,17 @@ extern char** environ;
 #endif
 #endif
 
+namespace gz::io {
+
+std::string oneLine(std::string s) {
+    std::replace_if(
+        s.begin(), s.end(), [](char c) { return c == '\n' || c == '\r'; }, ' ');
+    while (!s.empty() && s.back() == ' ') s.pop_back();
+    return s;
+}
+
+} // namespace gz::io
+
 namespace gz::io::importer {
 namespace {
 
@@ -146,11 +157,8 @@ class Child {
         pid_ = 0;
         return ended;
     }
-    // Kills the child and waits for it.
-    void end() {
-        kill();
-        wait(Clock::now());
-    }
+    // Kills the child and waits for it (a deadline already passed).
+    void end() { wait(Clock::now()); }
 
   private:
     static int openPidfd(pid_t pid) {
@@ -300,8 +308,7 @@ bool writeMesh(int fd, const Mesh& mesh) {
     header.vertices = mesh.vertexCount();
     header.indices = mesh.indices.size();
     if (!writeAll(fd, &header, sizeof header)) return false;
-    for (const std::vector<float>* a : {&mesh.x, &mesh.y, &mesh.z, &mesh.nx, &mesh.ny, &mesh.nz,
-                                        &mesh.r, &mesh.g, &mesh.b, &mesh.a})
+    for (const std::vector<float>* a : mesh.attributes())
         if (!writeArray(fd, *a)) return false;
     return writeArray(fd, mesh.indices);
 }
@@ -429,8 +436,7 @@ Mesh run(const std::string& program, const Request& request) {
         std::string message(header.messageBytes, '\0');
         if (Read r = readAll(child.fd(), message.data(), message.size(), deadline); r != Read::Done)
             throw cutShort(r);
-        std::replace_if(
-            message.begin(), message.end(), [](char c) { return c == '\n' || c == '\r'; }, ' ');
+        message = oneLine(message);
         if (message.empty()) throw malformed("an empty error message");
         finish("the error");
         // The importer's errors name the path it was given, which is this one.
@@ -445,16 +451,13 @@ Mesh run(const std::string& program, const Request& request) {
         throw malformed("counts beyond the importer's memory");
     try {
         mesh.reserve(header.vertices);
-        for (std::vector<float>* a : {&mesh.x, &mesh.y, &mesh.z, &mesh.nx, &mesh.ny, &mesh.nz,
-                                      &mesh.r, &mesh.g, &mesh.b, &mesh.a})
-            a->resize(header.vertices);
+        for (std::vector<float>* a : mesh.attributes()) a->resize(header.vertices);
         mesh.indices.resize(header.indices);
     } catch (const std::bad_alloc&) {
         child.end();
         throw fail("out of memory for " + std::to_string(header.vertices) + " vertices");
     }
-    for (std::vector<float>* a : {&mesh.x, &mesh.y, &mesh.z, &mesh.nx, &mesh.ny, &mesh.nz, &mesh.r,
-                                  &mesh.g, &mesh.b, &mesh.a})
+    for (std::vector<float>* a : mesh.attributes())
         if (Read r = readAll(child.fd(), a->data(), a->size() * sizeof(float), deadline);
             r != Read::Done)
             throw cutShort(r);

@@ -25,6 +25,14 @@
 
 #include <glm/glm.hpp>
 
+namespace gz::io {
+
+// Importer messages may span lines; gz::Error messages are one line (line breaks become
+// spaces, trailing spaces go).
+std::string oneLine(std::string s);
+
+} // namespace gz::io
+
 namespace gz::io::importer {
 
 constexpr const char* kProtocol = "GZIMPORT1";

@@ -31,8 +31,8 @@ inline typename L::F evalPlane(const Plane& p, typename L::F fx, typename L::F f
 // every pixel's writes keep their order. The depth test is done before a step is queued.
 template <class L> struct FragmentQueue {
     static constexpr int kSteps = 32;
-    enum Field : int { kQR, kQG, kQB, kQA, kQNx, kQNy, kQNz, kQEx, kQEy, kQEz, kQCover, kFields };
-    alignas(64) float v[kSteps][kFields][L::size];
+    static constexpr int kCover = kVaryings; // after the varyings: 1 where covered, else 0
+    alignas(64) float v[kSteps][kVaryings + 1][L::size];
     StampData* stamp[kSteps];
     int lane[kSteps];
     const DrawStateK* state = nullptr;
@@ -45,24 +45,24 @@ template <class L, bool Perspective> void lightQueued(FragmentQueue<L>& q) {
     const ShadeParams& sp = q.state->shade;
     for (int i = 0; i < q.count; ++i) {
         const auto field = [&](int k) { return L::load(q.v[i][k]); };
-        F r = field(Q::kQR), g = field(Q::kQG), bl = field(Q::kQB);
-        F nx = field(Q::kQNx), ny = field(Q::kQNy), nz = field(Q::kQNz);
+        F r = field(kR), g = field(kG), bl = field(kB);
+        F nx = field(kNx), ny = field(kNy), nz = field(kNz);
         normalize3<L>(nx, ny, nz);
         F vx(0.f), vy(0.f), vz(1.f);
         if constexpr (Perspective) {
-            vx = F(0.f) - field(Q::kQEx);
-            vy = F(0.f) - field(Q::kQEy);
-            vz = F(0.f) - field(Q::kQEz);
+            vx = F(0.f) - field(kEx);
+            vy = F(0.f) - field(kEy);
+            vz = F(0.f) - field(kEz);
             normalize3<L>(vx, vy, vz);
         }
         lightPhong<L, Perspective>(sp, nx, ny, nz, vx, vy, vz, r, g, bl);
-        const auto mask = field(Q::kQCover) > F(0.f);
+        const auto mask = field(Q::kCover) > F(0.f);
         StampData& st = *q.stamp[i];
         const int lane = q.lane[i];
         L::store(st.r + lane, L::select(mask, r, L::load(st.r + lane)));
         L::store(st.g + lane, L::select(mask, g, L::load(st.g + lane)));
         L::store(st.b + lane, L::select(mask, bl, L::load(st.b + lane)));
-        L::store(st.a + lane, L::select(mask, field(Q::kQA), L::load(st.a + lane)));
+        L::store(st.a + lane, L::select(mask, field(kA), L::load(st.a + lane)));
     }
     q.count = 0;
 }
@@ -181,7 +181,7 @@ uint64_t drawTriangle(const TriSetup& t, const DrawStateK& ds, const TileJob& ti
                     for (int k : {kR, kG, kB, kA, kNx, kNy, kNz}) L::store(v[k], varying(k));
                     if constexpr (Perspective)
                         for (int k : {kEx, kEy, kEz}) L::store(v[k], varying(k));
-                    L::store(v[Q::kQCover], L::select(mask, F(1.f), F(0.f)));
+                    L::store(v[Q::kCover], L::select(mask, F(1.f), F(0.f)));
                     queue.stamp[queue.count] = &st;
                     queue.lane[queue.count] = lane;
                     ++queue.count;

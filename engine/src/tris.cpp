@@ -25,7 +25,7 @@ namespace gz {
 // --- gz::Mesh -----------------------------------------------------------------------------------
 
 void Mesh::reserve(size_t vertices) {
-    for (auto* v : {&x, &y, &z, &nx, &ny, &nz, &r, &g, &b, &a}) v->reserve(vertices);
+    for (std::vector<float>* v : attributes()) v->reserve(vertices);
 }
 
 void Mesh::addVertex(float px, float py, float pz, float qx, float qy, float qz, float cr, float cg,
@@ -44,7 +44,7 @@ void Mesh::addVertex(float px, float py, float pz, float qx, float qy, float qz,
 
 void Mesh::validate() const {
     const size_t n = vertexCount();
-    for (const auto* v : {&y, &z, &nx, &ny, &nz, &r, &g, &b, &a}) {
+    for (const std::vector<float>* v : attributes()) {
         if (v->size() != n) {
             throw Error("mesh: expected " + std::to_string(n) +
                         " entries in every attribute, found " + std::to_string(v->size()));
@@ -414,8 +414,7 @@ Mesh parseTris(std::string_view text, const std::string& file, const TrisParse& 
     const size_t bodyBegin = size_t(countToken.data() + countToken.size() - text.data());
     std::vector<Chunk> chunks = splitLines(text, bodyBegin, std::max<size_t>(how.chunkBytes, 1));
     Mesh mesh;
-    std::vector<float>* arrays[kFields] = {&mesh.x,  &mesh.y, &mesh.z, &mesh.nx, &mesh.ny,
-                                           &mesh.nz, &mesh.r, &mesh.g, &mesh.b,  &mesh.a};
+    const std::array<std::vector<float>*, kFields> arrays = mesh.attributes();
     const size_t room = size_t(std::min<uint64_t>(vertices, (text.size() - bodyBegin) / 20)) + 1;
     for (std::vector<float>* v : arrays) reserveHuge(*v, room);
     constexpr size_t kWindowChunks = 32;

@@ -1,6 +1,7 @@
 // gz/mesh.h — triangle meshes as structure-of-arrays, and the error type of the Gz API.
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <stdexcept>
 #include <string>
@@ -23,6 +24,14 @@ struct Mesh {
     std::vector<float> nx, ny, nz; // normals (need not be unit length; zero = unlit, ambient only)
     std::vector<float> r, g, b, a; // linear RGBA colors
     std::vector<uint32_t> indices; // optional
+
+    // The ten attribute arrays, in the order above (x y z nx ny nz r g b a).
+    std::array<std::vector<float>*, 10> attributes() {
+        return {&x, &y, &z, &nx, &ny, &nz, &r, &g, &b, &a};
+    }
+    std::array<const std::vector<float>*, 10> attributes() const {
+        return {&x, &y, &z, &nx, &ny, &nz, &r, &g, &b, &a};
+    }
 
     size_t vertexCount() const { return x.size(); }
     size_t triangleCount() const { return indices.empty() ? x.size() / 3 : indices.size() / 3; }
