@@ -36,6 +36,27 @@ alignas(32) inline constexpr int32_t kStampLaneY[8] = {0, 0, 1, 1, 0, 0, 1, 1};
 alignas(32) inline constexpr float kStampLaneXf[8] = {0, 1, 0, 1, 2, 3, 2, 3};
 alignas(32) inline constexpr float kStampLaneYf[8] = {0, 0, 1, 1, 0, 0, 1, 1};
 
+// Lane permutations that move the lanes of a mask to the bottom in order (compress) and back
+// (expand), for up to 8 lanes: per mask bits, byte j is the input lane output lane j takes.
+// Compress fills the lanes past the mask's count, expand the lanes outside it, with lane 0.
+struct PermTable {
+    uint64_t compress[256], expand[256];
+};
+constexpr PermTable makePermTable() {
+    PermTable t{};
+    for (unsigned bits = 0; bits < 256; ++bits) {
+        int rank = 0;
+        for (int lane = 0; lane < 8; ++lane)
+            if (bits & (1u << lane)) {
+                t.compress[bits] |= uint64_t(lane) << (8 * rank);
+                t.expand[bits] |= uint64_t(rank) << (8 * lane);
+                ++rank;
+            }
+    }
+    return t;
+}
+alignas(64) inline constexpr PermTable kPermTable = makePermTable();
+
 struct Wide {
 #if GZ_ISA_FMA
     using Arch = xsimd::fma3<xsimd::avx2>;
@@ -114,6 +135,42 @@ struct Wide {
     }
     static bool any(M m) { return bits(m) != 0; }
     static int count(M m) { return std::popcount(bits(m)); }
+    // The mask whose lane j is set where bit j of `b` is.
+    static M fromBits(unsigned b) {
+#if GZ_ISA_FMA
+        const __m256i laneBit = _mm256_setr_epi32(1, 2, 4, 8, 16, 32, 64, 128);
+        const __m256i set = _mm256_and_si256(_mm256_set1_epi32(int(b)), laneBit);
+        return M(_mm256_castsi256_ps(_mm256_cmpeq_epi32(set, laneBit)));
+#else
+        const __m128i laneBit = _mm_setr_epi32(1, 2, 4, 8);
+        const __m128i set = _mm_and_si128(_mm_set1_epi32(int(b)), laneBit);
+        return M(_mm_castsi128_ps(_mm_cmpeq_epi32(set, laneBit)));
+#endif
+    }
+
+    // Lane permutations (kPermTable): permute(v, compressing(b)) packs the lanes set in b to the
+    // bottom, permute(v, expanding(b)) spreads the bottom lanes back to the lanes set in b.
+#if GZ_ISA_FMA
+    using Perm = __m256i;
+    static Perm perm(uint64_t bytes) {
+        return _mm256_cvtepu8_epi32(_mm_cvtsi64_si128(static_cast<long long>(bytes)));
+    }
+    static F permute(F v, Perm p) { return F(_mm256_permutevar8x32_ps(v, p)); }
+#else
+    // SSE2 has no variable permute: through memory (the baseline, not the fast path).
+    struct Perm {
+        uint64_t bytes;
+    };
+    static Perm perm(uint64_t bytes) { return Perm{bytes}; }
+    static F permute(F v, Perm p) {
+        alignas(16) float in[size], out[size];
+        v.store_aligned(in);
+        for (int j = 0; j < size; ++j) out[j] = in[(p.bytes >> (8 * j)) & 0xff];
+        return F::load_aligned(out);
+    }
+#endif
+    static Perm compressing(unsigned b) { return perm(kPermTable.compress[b]); }
+    static Perm expanding(unsigned b) { return perm(kPermTable.expand[b]); }
 };
 
 struct Scalar {
@@ -160,6 +217,12 @@ struct Scalar {
     static unsigned bits(M m) { return m ? 1u : 0u; }
     static bool any(M m) { return m; }
     static int count(M m) { return m ? 1 : 0; }
+    static M fromBits(unsigned b) { return (b & 1u) != 0; }
+
+    struct Perm {}; // one lane: every permutation is the identity
+    static Perm compressing(unsigned) { return {}; }
+    static Perm expanding(unsigned) { return {}; }
+    static F permute(F v, Perm) { return v; }
 };
 
 } // namespace gz::GZ_ISA

@@ -24,27 +24,32 @@ inline typename L::F evalPlane(const Plane& p, typename L::F fx, typename L::F f
     return L::madd(F(p.dy), fy, L::madd(F(p.dx), fx, F(p.a0)));
 }
 
-// Phong steps between raster and lighting. Fused into one loop, the raster's edge, plane and
-// varying state and the lighting's competed for registers (the loop spilled); apart, each loop
-// keeps its own. Steps of one draw state wait here in submission order and are lit when the
-// queue is full, when the next triangle has another state, and at the end of the tile, so
-// every pixel's writes keep their order. The depth test is done before a step is queued.
+// Phong fragments between raster and lighting. Fused into one loop, the raster's edge, plane
+// and varying state and the lighting's competed for registers (the loop spilled); apart, each
+// loop keeps its own. A depth-tested step's covered lanes are packed here, one after the other
+// (small triangles cover few lanes of a stamp: on 5-pixel triangles 38% of a step's lanes were
+// covered), so the lighting runs on full vectors; lit, they are spread back to their stamps.
+// Fragments of one draw state wait here in submission order and are lit when the queue is
+// full, when the next triangle has another state, and at the end of the tile, so every pixel's
+// writes keep their order.
 template <class L> struct FragmentQueue {
-    static constexpr int kSteps = 32;
-    static constexpr int kCover = kVaryings; // after the varyings: 1 where covered, else 0
-    alignas(64) float v[kSteps][kVaryings + 1][L::size];
-    StampData* stamp[kSteps];
-    int lane[kSteps];
+    static constexpr int kCapacity = 256; // fragments, a multiple of L::size
+    // Per varying, the packed fragments and room for one vector past the last one.
+    alignas(64) float v[kVaryings][kCapacity + L::size];
+    // Per queued step: its stamp, its first lane there and its covered lanes.
+    StampData* stamp[kCapacity];
+    uint8_t lane[kCapacity], bits[kCapacity];
     const DrawStateK* state = nullptr;
-    int count = 0;
+    int fragments = 0, steps = 0;
 };
 
 template <class L, bool Perspective> void lightQueued(FragmentQueue<L>& q) {
     using F = typename L::F;
-    using Q = FragmentQueue<L>;
     const ShadeParams& sp = q.state->shade;
-    for (int i = 0; i < q.count; ++i) {
-        const auto field = [&](int k) { return L::load(q.v[i][k]); };
+    // The last vector's lanes past the last fragment are lit too, and dropped: zeros there.
+    for (int k = 0; k < kVaryings; ++k) L::storeu(q.v[k] + q.fragments, F(0.f));
+    for (int i = 0; i < q.fragments; i += L::size) {
+        const auto field = [&](int k) { return L::load(q.v[k] + i); };
         F r = field(kR), g = field(kG), bl = field(kB);
         F nx = field(kNx), ny = field(kNy), nz = field(kNz);
         normalize3<L>(nx, ny, nz);
@@ -56,19 +61,32 @@ template <class L, bool Perspective> void lightQueued(FragmentQueue<L>& q) {
             normalize3<L>(vx, vy, vz);
         }
         lightPhong<L, Perspective>(sp, nx, ny, nz, vx, vy, vz, r, g, bl);
-        const auto mask = field(Q::kCover) > F(0.f);
-        StampData& st = *q.stamp[i];
-        const int lane = q.lane[i];
-        L::store(st.r + lane, L::select(mask, r, L::load(st.r + lane)));
-        L::store(st.g + lane, L::select(mask, g, L::load(st.g + lane)));
-        L::store(st.b + lane, L::select(mask, bl, L::load(st.b + lane)));
-        L::store(st.a + lane, L::select(mask, field(kA), L::load(st.a + lane)));
+        L::store(q.v[kR] + i, r);
+        L::store(q.v[kG] + i, g);
+        L::store(q.v[kB] + i, bl);
     }
-    q.count = 0;
+    for (int step = 0, at = 0; step < q.steps; ++step) {
+        const unsigned bits = q.bits[step];
+        const auto mask = L::fromBits(bits);
+        const auto spread = L::expanding(bits);
+        StampData& st = *q.stamp[step];
+        const int lane = q.lane[step];
+        const auto put = [&](float* plane, int k) {
+            const F value = L::permute(L::loadu(q.v[k] + at), spread);
+            L::store(plane + lane, L::select(mask, value, L::load(plane + lane)));
+        };
+        put(st.r, kR);
+        put(st.g, kG);
+        put(st.b, kB);
+        put(st.a, kA);
+        at += std::popcount(bits);
+    }
+    q.fragments = 0;
+    q.steps = 0;
 }
 
 template <class L> void lightQueued(FragmentQueue<L>& q) {
-    if (q.count == 0) return;
+    if (q.steps == 0) return;
     if (q.state->perspective)
         lightQueued<L, true>(q);
     else
@@ -176,15 +194,20 @@ uint64_t drawTriangle(const TriSetup& t, const DrawStateK& ds, const TileJob& ti
                 written += uint64_t(L::count(mask));
                 if constexpr (Mode == FragMode::Phong) {
                     using Q = FragmentQueue<L>;
-                    if (queue.count == Q::kSteps) lightQueued<L, Perspective>(queue);
-                    float(*v)[L::size] = queue.v[queue.count];
-                    for (int k : {kR, kG, kB, kA, kNx, kNy, kNz}) L::store(v[k], varying(k));
+                    if (queue.fragments + W > Q::kCapacity) lightQueued<L, Perspective>(queue);
+                    const unsigned bits = L::bits(mask);
+                    const auto pack = L::compressing(bits);
+                    const auto put = [&](int k) {
+                        L::storeu(queue.v[k] + queue.fragments, L::permute(varying(k), pack));
+                    };
+                    for (int k : {kR, kG, kB, kA, kNx, kNy, kNz}) put(k);
                     if constexpr (Perspective)
-                        for (int k : {kEx, kEy, kEz}) L::store(v[k], varying(k));
-                    L::store(v[Q::kCover], L::select(mask, F(1.f), F(0.f)));
-                    queue.stamp[queue.count] = &st;
-                    queue.lane[queue.count] = lane;
-                    ++queue.count;
+                        for (int k : {kEx, kEy, kEz}) put(k);
+                    queue.stamp[queue.steps] = &st;
+                    queue.lane[queue.steps] = uint8_t(lane);
+                    queue.bits[queue.steps] = uint8_t(bits);
+                    ++queue.steps;
+                    queue.fragments += std::popcount(bits);
                     continue;
                 }
                 L::store(st.r + lane, L::select(mask, varying(kR), L::load(st.r + lane)));
