@@ -240,9 +240,9 @@ struct TileRun {
 TileRun runTile(const Kernels& k, const std::vector<TriSetup>& tris, const DrawStateK& ds,
                 const std::vector<StampData>& initial, int frameW, int frameH) {
     TileRun run{initial, 0};
-    std::vector<uint32_t> ids(tris.size());
-    for (size_t i = 0; i < ids.size(); ++i) ids[i] = uint32_t(i);
-    TileJob job{run.stamps.data(), 0, 0, frameW, frameH, tris.data(), ids.data(), ids.size(), &ds};
+    std::vector<const TriSetup*> order(tris.size());
+    for (size_t i = 0; i < order.size(); ++i) order[i] = &tris[i];
+    TileJob job{run.stamps.data(), 0, 0, frameW, frameH, order.data(), order.size(), &ds};
     simd::FlushDenormals ftz;
     run.written = k.renderTile(job);
     return run;

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <stdexcept>
 
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
@@ -18,11 +19,37 @@ using limits::kStampW;
 using limits::kTileOrder;
 using limits::kTileSize;
 
-void Frame::resize(int width, int height) {
-    tris_.clear();
+Frame& Frame::operator=(const Frame& other) {
+    if (other.pending_ != 0 || pending_ != 0)
+        throw std::logic_error("gz::Frame: copying a frame with pending triangles");
+    width_ = other.width_;
+    height_ = other.height_;
+    tilesX_ = other.tilesX_;
+    tilesY_ = other.tilesY_;
+    stamps_ = other.stamps_;
+    bins_.resize(other.bins_.size());
+    lazy_ = other.lazy_;
+    std::copy(std::begin(other.clearRgba_), std::end(other.clearRgba_), clearRgba_);
+    clearDepth_ = other.clearDepth_;
     states_.clear();
     lights_.clear();
+    return *this;
+}
+
+void Frame::releasePending() {
     for (auto& b : bins_) b.clear();
+    for (auto& p : parts_) {
+        p.clear();
+        spare_.push_back(std::move(p));
+    }
+    parts_.clear();
+    pending_ = 0;
+    states_.clear();
+    lights_.clear();
+}
+
+void Frame::resize(int width, int height) {
+    releasePending();
     if (width == width_ && height == height_) return; // keep the buffers (the caller clears)
     width_ = width;
     height_ = height;
@@ -59,46 +86,49 @@ void Frame::binPart(const std::vector<TriSetup>& part, PartBins& bins) const {
         forTiles(part[i], [&](size_t tile) { bins.index[next[tile]++] = uint32_t(i); });
 }
 
-void Frame::append(const std::vector<TriSetup>* parts, const PartBins* bins, size_t count,
+void Frame::append(std::vector<TriSetup>* parts, const PartBins* bins, size_t count,
                    tbb::task_arena& arena) {
-    std::vector<size_t> base(count + 1, tris_.size());
-    for (size_t p = 0; p < count; ++p) base[p + 1] = base[p] + parts[p].size();
-    tris_.resize(base[count]);
     arena.execute([&] {
-        tbb::parallel_for(size_t(0), count, [&](size_t p) {
-            std::copy(parts[p].begin(), parts[p].end(), tris_.begin() + long(base[p]));
-        });
-        tbb::parallel_for(
-            tbb::blocked_range<size_t>(0, bins_.size(), 8),
-            [&](const tbb::blocked_range<size_t>& range) {
-                for (size_t tile = range.begin(); tile != range.end(); ++tile)
-                    for (size_t p = 0; p < count; ++p)
-                        for (uint32_t k = bins[p].start[tile]; k < bins[p].start[tile + 1]; ++k)
-                            bins_[tile].push_back(uint32_t(base[p]) + bins[p].index[k]);
-            });
+        tbb::parallel_for(tbb::blocked_range<size_t>(0, bins_.size(), 8),
+                          [&](const tbb::blocked_range<size_t>& range) {
+                              for (size_t tile = range.begin(); tile != range.end(); ++tile)
+                                  for (size_t p = 0; p < count; ++p)
+                                      for (uint32_t k = bins[p].start[tile];
+                                           k < bins[p].start[tile + 1]; ++k)
+                                          bins_[tile].push_back(&parts[p][bins[p].index[k]]);
+                          });
     });
+    // Moving a vector keeps its elements where they are, so the addresses stay valid.
+    for (size_t p = 0; p < count; ++p) {
+        pending_ += parts[p].size();
+        parts_.push_back(std::move(parts[p]));
+        parts[p].clear();
+        if (!spare_.empty()) {
+            parts[p] = std::move(spare_.back());
+            spare_.pop_back();
+        }
+    }
 }
 
 uint64_t Frame::render(const Kernels& kernels, tbb::task_arena& arena) {
     std::atomic<uint64_t> written{0};
-    if (!tris_.empty()) {
+    if (pending_ != 0) {
         arena.execute([&] {
             tbb::parallel_for(tbb::blocked_range<size_t>(0, bins_.size(), 1),
                               [&](const tbb::blocked_range<size_t>& range) {
                                   simd::FlushDenormals ftz;
                                   uint64_t local = 0;
                                   for (size_t tile = range.begin(); tile != range.end(); ++tile) {
-                                      const auto& ids = bins_[tile];
-                                      if (ids.empty()) continue;
+                                      const auto& tris = bins_[tile];
+                                      if (tris.empty()) continue;
                                       materialize(tile);
                                       TileJob job{stamps_.data() + tile * kStampsPerTile,
                                                   int(tile % tilesX_) * kTileSize,
                                                   int(tile / tilesX_) * kTileSize,
                                                   width_,
                                                   height_,
-                                                  tris_.data(),
-                                                  ids.data(),
-                                                  ids.size(),
+                                                  tris.data(),
+                                                  tris.size(),
                                                   states_.data()};
                                       local += kernels.renderTile(job);
                                   }
@@ -106,10 +136,7 @@ uint64_t Frame::render(const Kernels& kernels, tbb::task_arena& arena) {
                               });
         });
     }
-    for (auto& b : bins_) b.clear();
-    tris_.clear();
-    states_.clear();
-    lights_.clear();
+    releasePending();
     return written;
 }
 

@@ -14,7 +14,6 @@
 
 #include <deque>
 #include <memory>
-#include <utility>
 #include <vector>
 
 #include <tbb/task_arena.h>
@@ -23,6 +22,14 @@ namespace gz {
 
 class Frame {
   public:
+    Frame() = default;
+    // Copies the planes and the clear values. Snapshots copy a frame after rendering it; one
+    // with pending triangles cannot be copied (its bins address its own parts): std::logic_error.
+    Frame(const Frame& other) { *this = other; }
+    Frame& operator=(const Frame& other);
+    Frame(Frame&&) = default; // moved vectors keep their elements: the bins stay valid
+    Frame& operator=(Frame&&) = default;
+
     void resize(int width, int height);
     int width() const { return width_; }
     int height() const { return height_; }
@@ -30,17 +37,18 @@ class Frame {
 
     // Registers a draw state (its lights are copied) for the triangles about to be added.
     uint32_t addState(const DrawStateK& state, const std::vector<LightK>& lights);
-    size_t pending() const { return tris_.size(); }
+    size_t pending() const { return pending_; }
 
     // Triangles set up in parallel parts, added in part order. Each part is binned by the
-    // thread that set it up (binPart, into its PartBins); append then copies the parts into
-    // the pending list and merges their bins tile by tile, both in parallel.
+    // thread that set it up (binPart, into its PartBins); append then takes the parts over
+    // (moved, not copied: each parts[p] is left empty, with the capacity of a part rendered
+    // before) and merges their bins tile by tile in parallel.
     struct PartBins {
         std::vector<uint32_t> start; // per tile, where its entries begin in `index` (and the end)
         std::vector<uint32_t> index; // triangles of the part, by tile, in order
     };
     void binPart(const std::vector<TriSetup>& part, PartBins& bins) const;
-    void append(const std::vector<TriSetup>* parts, const PartBins* bins, size_t count,
+    void append(std::vector<TriSetup>* parts, const PartBins* bins, size_t count,
                 tbb::task_arena& arena);
     // Renders every pending triangle; returns the fragments written.
     uint64_t render(const Kernels& kernels, tbb::task_arena& arena);
@@ -56,24 +64,17 @@ class Frame {
   private:
     enum LazyPlane : uint8_t { kLazyColor = 1, kLazyDepth = 2 };
     void materialize(size_t tile); // writes the tile's lazy planes
+    void releasePending();         // drops the pending triangles, their bins and states
     bool lazy(size_t tile, LazyPlane plane) const { return (lazy_[tile] & plane) != 0; }
     const StampData& stampAt(int x, int y, int& lane, size_t& tile) const;
 
     int width_ = 0, height_ = 0, tilesX_ = 0, tilesY_ = 0;
     std::vector<StampData> stamps_; // tile-major, then stamp rows
-    // Default-initializing, so growing the pending list before the parts are copied into it
-    // writes nothing.
-    template <class T> struct Uninitialized : std::allocator<T> {
-        template <class U> struct rebind { using other = Uninitialized<U>; };
-        Uninitialized() = default;
-        template <class U> Uninitialized(const Uninitialized<U>&) {}
-        template <class U> void construct(U* p) { ::new (static_cast<void*>(p)) U; }
-        template <class U, class... Args> void construct(U* p, Args&&... args) {
-            ::new (static_cast<void*>(p)) U(std::forward<Args>(args)...);
-        }
-    };
-    std::vector<std::vector<uint32_t>> bins_; // per tile: indices into tris_
-    std::vector<TriSetup, Uninitialized<TriSetup>> tris_;
+    // The pending triangles: the setup parts, and per tile the addresses of its triangles in
+    // them, in submission order. Rendered parts wait in spare_ for reuse.
+    std::vector<std::vector<TriSetup>> parts_, spare_;
+    size_t pending_ = 0;
+    std::vector<std::vector<const TriSetup*>> bins_;
     std::vector<DrawStateK> states_;
     std::deque<std::vector<LightK>> lights_; // stable storage behind states_[i].shade.lights
     std::vector<uint8_t> lazy_; // per tile: LazyPlane bits of planes that hold the clear values

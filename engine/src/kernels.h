@@ -92,8 +92,7 @@ struct TileJob {
     StampData* stamps; // kStampsPerTile, row-major by stamp
     int x0, y0;        // the tile's top-left pixel
     int frameW, frameH;
-    const TriSetup* tris;
-    const uint32_t* ids; // the tile's triangles in submission order
+    const TriSetup* const* tris; // the tile's triangles in submission order
     size_t count;
     const DrawStateK* states;
 };

@@ -237,7 +237,7 @@ template <class L> uint64_t renderTileKernel(const TileJob& tile) {
     // records a few triangles ahead are fetched while this one is drawn.
     constexpr size_t kAhead = 4;
     const auto prefetch = [&](size_t i) {
-        const char* p = reinterpret_cast<const char*>(&tile.tris[tile.ids[i]]);
+        const char* p = reinterpret_cast<const char*>(tile.tris[i]);
         for (size_t at = 0; at < sizeof(TriSetup); at += 64) __builtin_prefetch(p + at);
     };
     for (size_t i = 0; i < kAhead && i < tile.count; ++i) prefetch(i);
@@ -245,7 +245,7 @@ template <class L> uint64_t renderTileKernel(const TileJob& tile) {
     uint64_t written = 0;
     for (size_t i = 0; i < tile.count; ++i) {
         if (i + kAhead < tile.count) prefetch(i + kAhead);
-        const TriSetup& t = tile.tris[tile.ids[i]];
+        const TriSetup& t = *tile.tris[i];
         const DrawStateK& ds = tile.states[t.state];
         if (queue.state != &ds) {
             lightQueued<L>(queue);
