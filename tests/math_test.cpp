@@ -17,6 +17,7 @@ namespace gz::mathtest {
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <random>
 #include <vector>
 
 namespace gz::mathtest {
@@ -120,6 +121,63 @@ TEST(KernelMath, SpecularDropsOnlyNegligibleTerms) {
             EXPECT_GT(dropped, 0) << "s = " << s << ": the cut never acted";
         }
     }
+}
+
+// The lane permutations the fragment queue packs and unpacks with (simd/lanes.h): for every mask
+// of 8 lanes, compress lists the set lanes in ascending order and expand is its inverse.
+TEST(LanePermutations, CompressAndExpandAreInverseForEveryMask) {
+    const auto byte = [](uint64_t bytes, int j) { return int((bytes >> (8 * j)) & 0xff); };
+    for (unsigned bits = 0; bits < 256; ++bits) {
+        const uint64_t compress = kPermTable.compress[bits], expand = kPermTable.expand[bits];
+        int rank = 0;
+        for (int lane = 0; lane < 8; ++lane) {
+            if (!(bits & (1u << lane))) {
+                EXPECT_EQ(byte(expand, lane), 0) << bits;
+                continue;
+            }
+            EXPECT_EQ(byte(compress, rank), lane) << bits;
+            EXPECT_EQ(byte(expand, lane), rank) << bits;
+            ++rank;
+        }
+        for (int j = rank; j < 8; ++j) EXPECT_EQ(byte(compress, j), 0) << bits;
+    }
+    // At this build's width (the SSE2 baseline: 4 lanes, through memory): a round trip.
+    alignas(16) float in[Wide::size], out[Wide::size];
+    for (int j = 0; j < Wide::size; ++j) in[j] = float(10 + j);
+    for (unsigned bits = 0; bits < (1u << Wide::size); ++bits) {
+        const Wide::F v = Wide::load(in);
+        const Wide::F packed = Wide::permute(v, Wide::compressing(bits));
+        Wide::store(out, packed);
+        for (int j = 0, rank = 0; j < Wide::size; ++j)
+            if (bits & (1u << j)) {
+                EXPECT_EQ(out[rank++], in[j]) << bits;
+            }
+        Wide::store(out, Wide::select(Wide::fromBits(bits),
+                                      Wide::permute(packed, Wide::expanding(bits)), Wide::F(0.f)));
+        for (int j = 0; j < Wide::size; ++j)
+            EXPECT_EQ(out[j], (bits & (1u << j)) ? in[j] : 0.f) << bits << " lane " << j;
+    }
+}
+
+// Setup (setup.cpp) takes the differences of a triangle's float varyings in float where it
+// used to take them in double and round: the same bits, for any two floats.
+TEST(SetupMath, FloatDifferenceEqualsRoundedDoubleDifference) {
+    std::mt19937 rng(7);
+    std::uniform_int_distribution<uint32_t> mantissa(0, (1u << 23) - 1);
+    std::uniform_int_distribution<int> exponent(0, 254), gap(0, 40), sign(0, 1);
+    const auto make = [&](int e) {
+        return std::bit_cast<float>(uint32_t(sign(rng)) << 31 | uint32_t(e) << 23 | mantissa(rng));
+    };
+    int differing = 0;
+    for (int i = 0; i < 2000000; ++i) {
+        const int e = exponent(rng);
+        const float a = make(e), b = make(std::max(0, e - gap(rng)));
+        const float inFloat = a - b, inDouble = float(double(a) - double(b));
+        differing += std::bit_cast<uint32_t>(inFloat) != std::bit_cast<uint32_t>(inDouble);
+        const float back = b - a, backDouble = float(double(b) - double(a));
+        differing += std::bit_cast<uint32_t>(back) != std::bit_cast<uint32_t>(backDouble);
+    }
+    EXPECT_EQ(differing, 0);
 }
 
 } // namespace
