@@ -63,13 +63,30 @@ struct PlaneBasis {
     }
 };
 
+// The varyings of a triangle's corners as emit reads them: corner(i, k) is varying k of corner i.
+// Clipped corners are the clipper's doubles.
+struct ClippedVaryings {
+    const ClipVertex* v[3];
+    double corner(int i, int k) const { return v[i]->v[k]; }
+};
+// Corners of a triangle that needs no clipping: the vertex stage's floats, read in place.
+struct VertexVaryings {
+    const float* const* planes; // the vertex stage's output (kOutVaryings + k)
+    size_t vertex[3];
+    float corner(int i, int k) const { return planes[kOutVaryings + k][vertex[i]]; }
+};
+
 class TriangleEmitter {
   public:
     TriangleEmitter(const SetupTarget& t, std::vector<TriSetup>& out) : target_(t), out_(out) {}
 
-    // Projects, snaps and sets up one clipped triangle (all w > 0).
-    void emit(const ClipVertex* v0, const ClipVertex* v1, const ClipVertex* v2) {
+    // Projects, snaps and sets up one triangle whose corners are all inside the clip volume
+    // (w > 0). `vary` holds the corners' varyings in the same order.
+    template <class Varyings>
+    void emit(const ClipVertex* v0, const ClipVertex* v1, const ClipVertex* v2,
+              const Varyings& vary) {
         const ClipVertex* v[3] = {v0, v1, v2};
+        int corner[3] = {0, 1, 2}; // which of vary's corners v[i] is
         const double halfW = 0.5 * target_.width, halfH = 0.5 * target_.height;
         int64_t X[3], Y[3];
         double depth[3], invW[3];
@@ -88,6 +105,7 @@ class TriangleEmitter {
         if (area == 0) return;
         if (area < 0) {
             std::swap(v[1], v[2]);
+            std::swap(corner[1], corner[2]);
             std::swap(X[1], X[2]);
             std::swap(Y[1], Y[2]);
             std::swap(depth[1], depth[2]);
@@ -127,10 +145,14 @@ class TriangleEmitter {
         t.rw = basis.of(invW);
         t.q1 = basis.of(q1);
         t.q2 = basis.of(q2);
+        // In the corners' own type. For floats this is float arithmetic, and the same bits as
+        // in double: the difference of two floats whose exponents are at most 28 apart is exact
+        // in double (53 bits), and one further apart rounds to the larger operand either way.
         for (int k = 0; k < kVaryings; ++k) {
-            t.v0[k] = float(v[0]->v[k]);
-            t.d1[k] = float(v[1]->v[k] - v[0]->v[k]);
-            t.d2[k] = float(v[2]->v[k] - v[0]->v[k]);
+            const auto c0 = vary.corner(corner[0], k);
+            t.v0[k] = float(c0);
+            t.d1[k] = float(vary.corner(corner[1], k) - c0);
+            t.d2[k] = float(vary.corner(corner[2], k) - c0);
         }
         t.state = target_.state;
         out_.push_back(t);
@@ -166,7 +188,9 @@ void clipAndEmit(const ClipVertex (&tri)[3], unsigned outsideMask, const ClipPla
         std::swap(poly, next);
         n = m;
     }
-    for (int i = 1; i + 1 < n; ++i) emitter.emit(&poly[0], &poly[i], &poly[i + 1]);
+    for (int i = 1; i + 1 < n; ++i)
+        emitter.emit(&poly[0], &poly[i], &poly[i + 1],
+                     ClippedVaryings{{&poly[0], &poly[i], &poly[i + 1]}});
 }
 
 } // namespace
@@ -177,21 +201,25 @@ void setupTriangles(const float* const* vertexOut, const uint32_t* indices, size
                             1.0 + 2.0 * limits::kGuardBandPixels / target.height};
     TriangleEmitter emitter(target, out);
     for (size_t t = first; t < first + count; ++t) {
-        ClipVertex tri[3];
+        ClipVertex tri[3]; // positions; varyings only if clipped
+        VertexVaryings vary{vertexOut, {}};
         unsigned outside[3] = {0, 0, 0};
         for (int k = 0; k < 3; ++k) {
             const size_t vi = indices ? indices[3 * t + k] : 3 * t + k;
+            vary.vertex[k] = vi;
             for (int c = 0; c < 4; ++c) tri[k].p[c] = vertexOut[kOutCx + c][vi];
-            for (int c = 0; c < kVaryings; ++c) tri[k].v[c] = vertexOut[kOutVaryings + c][vi];
             for (int plane = 0; plane < kClipPlanes; ++plane)
                 if (!(planes.distance(tri[k], plane) >= 0)) outside[k] |= 1u << plane;
         }
         if (outside[0] & outside[1] & outside[2]) continue; // wholly outside one plane
         const unsigned any = outside[0] | outside[1] | outside[2];
-        if (any == 0)
-            emitter.emit(&tri[0], &tri[1], &tri[2]);
-        else
+        if (any == 0) {
+            emitter.emit(&tri[0], &tri[1], &tri[2], vary);
+        } else {
+            for (int k = 0; k < 3; ++k)
+                for (int c = 0; c < kVaryings; ++c) tri[k].v[c] = vary.corner(k, c);
             clipAndEmit(tri, any, planes, emitter);
+        }
     }
 }
 
