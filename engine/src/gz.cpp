@@ -12,6 +12,7 @@
 #include <thread>
 
 #include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
 
 #include <glm/gtc/matrix_inverse.hpp>
 #include <glm/gtc/matrix_transform.hpp>
@@ -80,17 +81,27 @@ struct Gz::Impl {
     glm::vec3 normal{0.f, 0.f, 1.f};
     glm::vec4 color{1.f, 1.f, 1.f, 1.f};
 
-    // Buffers kept between draws: vertex stage output, its tail input, setup blocks.
+    // Buffers kept between draws: the vertex stage's output for an indexed mesh, setup blocks,
+    // and per thread of the arena a block of an unindexed mesh's vertex stage output and the
+    // zero-padded copy of a last partial stamp of input.
     SoaPlanes<kVertexOut> vout;
-    SoaPlanes<kVertexIn> tail;
     std::vector<std::vector<TriSetup>> setupParts;
     std::vector<Frame::PartBins> setupBins;
+    struct ThreadBuffers {
+        SoaPlanes<kVertexOut> vout;
+        SoaPlanes<kVertexIn> tail;
+    };
+    std::vector<ThreadBuffers> perThread = std::vector<ThreadBuffers>(size_t(threads));
+    ThreadBuffers& thisThread() {
+        return perThread[size_t(tbb::this_task_arena::current_thread_index())];
+    }
 
     void finish() { st.stats.fragments += frame.render(*kernels, arena); }
     void draw(const Mesh& mesh);
+    void vertexRange(const VertexJob& job, size_t n, SoaPlanes<kVertexIn>& tail) const;
     void runVertexStage(const VertexJob& job, size_t n);
-    void runSetup(const float* const* vo, const uint32_t* indices, size_t first, size_t count,
-                  uint32_t state);
+    void runSetup(const float* const* vo, const uint32_t* indices, const VertexJob* unindexed,
+                  size_t first, size_t count, uint32_t state);
     std::vector<LightK> eyeLights() const;
 };
 
@@ -141,23 +152,19 @@ void Gz::Impl::draw(const Mesh& mesh) {
 
     // A bounded number of triangles pending at a time. An indexed mesh runs its vertex stage
     // once, whole (a shared vertex is transformed and lit once); consecutive triples run it
-    // per block of triangles, so memory stays near the mesh's own size however big it is.
+    // per setup block, right before the block's setup reads it from the core's cache, so
+    // memory stays near the mesh's own size however big it is.
     const uint32_t* indices = mesh.indices.empty() ? nullptr : mesh.indices.data();
-    auto transform = [&](size_t firstVertex, size_t vertices) {
-        VertexJob j = job;
-        for (int p = 0; p < kVertexIn; ++p) j.in[p] += firstVertex;
-        vout.resize(vertices);
-        for (int p = 0; p < kVertexOut; ++p) j.out[p] = vout.plane(p);
-        runVertexStage(j, vertices);
-    };
-    if (indices) transform(0, n);
+    const float* vo[kVertexOut] = {};
+    if (indices) {
+        vout.resize(n);
+        for (int p = 0; p < kVertexOut; ++p) job.out[p] = vout.plane(p), vo[p] = vout.plane(p);
+        runVertexStage(job, n);
+    }
     uint32_t state = frame.addState(ds, lights);
     for (size_t first = 0; first < triangles; first += limits::kMaxPendingTriangles) {
         const size_t count = std::min<size_t>(limits::kMaxPendingTriangles, triangles - first);
-        if (!indices) transform(3 * first, 3 * count);
-        const float* vo[kVertexOut];
-        for (int p = 0; p < kVertexOut; ++p) vo[p] = vout.plane(p);
-        runSetup(vo, indices, indices ? first : 0, count, state);
+        runSetup(vo, indices, indices ? nullptr : &job, first, count, state);
         if (frame.pending() >= size_t(limits::kMaxPendingTriangles)) {
             finish();
             state = frame.addState(ds, lights);
@@ -165,25 +172,17 @@ void Gz::Impl::draw(const Mesh& mesh) {
     }
 }
 
-// Whole blocks of vertices in parallel straight from the mesh; the last partial block through
-// a zero-padded copy, so the kernel never runs a tail.
-void Gz::Impl::runVertexStage(const VertexJob& job, size_t n) {
-    constexpr size_t kBlock = 4096;
+// The vertex stage over the job's n vertices on the calling thread (outputs padded to whole
+// stamps): whole stamps straight from the mesh, a last partial one through a zero-padded copy,
+// so the kernel never runs a tail.
+void Gz::Impl::vertexRange(const VertexJob& job, size_t n, SoaPlanes<kVertexIn>& tail) const {
+    simd::FlushDenormals ftz;
     const size_t whole = n / limits::kStampSize * limits::kStampSize;
-    const size_t blocks = (whole + kBlock - 1) / kBlock;
-    auto runBlock = [&](size_t begin, size_t count) {
+    if (whole > 0) {
         VertexJob j = job;
-        for (int p = 0; p < kVertexIn; ++p) j.in[p] += begin;
-        for (int p = 0; p < kVertexOut; ++p) j.out[p] += begin;
-        j.count = count;
+        j.count = whole;
         kernels->vertexStage(j);
-    };
-    arena.execute([&] {
-        tbb::parallel_for(size_t(0), blocks, [&](size_t b) {
-            simd::FlushDenormals ftz;
-            runBlock(b * kBlock, std::min(kBlock, whole - b * kBlock));
-        });
-    });
+    }
     if (whole < n) {
         tail.resize(limits::kStampSize);
         VertexJob j = job;
@@ -194,14 +193,29 @@ void Gz::Impl::runVertexStage(const VertexJob& job, size_t n) {
         }
         for (int p = 0; p < kVertexOut; ++p) j.out[p] += whole;
         j.count = limits::kStampSize;
-        simd::FlushDenormals ftz;
         kernels->vertexStage(j);
     }
 }
 
+// Blocks of vertices in parallel.
+void Gz::Impl::runVertexStage(const VertexJob& job, size_t n) {
+    constexpr size_t kBlock = 4096;
+    const size_t blocks = (n + kBlock - 1) / kBlock;
+    arena.execute([&] {
+        tbb::parallel_for(size_t(0), blocks, [&](size_t b) {
+            VertexJob j = job;
+            for (int p = 0; p < kVertexIn; ++p) j.in[p] += b * kBlock;
+            for (int p = 0; p < kVertexOut; ++p) j.out[p] += b * kBlock;
+            vertexRange(j, std::min(kBlock, n - b * kBlock), thisThread().tail);
+        });
+    });
+}
+
 // Triangles [first, first + count) set up in parallel blocks, appended and binned in order.
-void Gz::Impl::runSetup(const float* const* vo, const uint32_t* indices, size_t first, size_t count,
-                        uint32_t state) {
+// Indexed: from the vertex stage's output `vo`. Unindexed: each block runs the vertex stage of
+// `unindexed` on its own vertices first, into its thread's buffer.
+void Gz::Impl::runSetup(const float* const* vo, const uint32_t* indices, const VertexJob* unindexed,
+                        size_t first, size_t count, uint32_t state) {
     constexpr size_t kBlock = 2048;
     const size_t blocks = (count + kBlock - 1) / kBlock;
     if (setupParts.size() < blocks) setupParts.resize(blocks), setupBins.resize(blocks);
@@ -210,8 +224,20 @@ void Gz::Impl::runSetup(const float* const* vo, const uint32_t* indices, size_t 
         tbb::parallel_for(size_t(0), blocks, [&](size_t b) {
             setupParts[b].clear();
             const size_t begin = first + b * kBlock;
-            setupTriangles(vo, indices, begin, std::min(kBlock, first + count - begin), target,
-                           setupParts[b]);
+            const size_t triangles = std::min(kBlock, first + count - begin);
+            if (unindexed) {
+                ThreadBuffers& buffers = thisThread();
+                VertexJob j = *unindexed;
+                for (int p = 0; p < kVertexIn; ++p) j.in[p] += 3 * begin;
+                buffers.vout.resize(3 * triangles);
+                const float* blockOut[kVertexOut];
+                for (int p = 0; p < kVertexOut; ++p)
+                    j.out[p] = buffers.vout.plane(p), blockOut[p] = buffers.vout.plane(p);
+                vertexRange(j, 3 * triangles, buffers.tail);
+                setupTriangles(blockOut, nullptr, 0, triangles, target, setupParts[b]);
+            } else {
+                setupTriangles(vo, indices, begin, triangles, target, setupParts[b]);
+            }
             frame.binPart(setupParts[b], setupBins[b]);
         });
     });
