@@ -55,9 +55,12 @@ void Frame::resize(int width, int height) {
     height_ = height;
     tilesX_ = (width + kTileSize - 1) / kTileSize;
     tilesY_ = (height + kTileSize - 1) / kTileSize;
-    stamps_.assign(size_t(tilesX_) * tilesY_ * kStampsPerTile, StampData{});
+    // A new frame is all zeros, lazily: no plane is written until a triangle lands.
+    stamps_.resize(size_t(tilesX_) * tilesY_ * kStampsPerTile);
     bins_.assign(size_t(tilesX_) * tilesY_, {});
-    lazy_.assign(bins_.size(), 0);
+    lazy_.assign(bins_.size(), kLazyColor | kLazyDepth);
+    std::fill(std::begin(clearRgba_), std::end(clearRgba_), 0.f);
+    clearDepth_ = 0.f;
 }
 
 uint32_t Frame::addState(const DrawStateK& state, const std::vector<LightK>& lights) {

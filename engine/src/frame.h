@@ -14,6 +14,7 @@
 
 #include <deque>
 #include <memory>
+#include <utility>
 #include <vector>
 
 #include <tbb/task_arena.h>
@@ -30,6 +31,8 @@ class Frame {
     Frame(Frame&&) = default; // moved vectors keep their elements: the bins stay valid
     Frame& operator=(Frame&&) = default;
 
+    // Drops pending triangles. A new size makes every plane 0 (lazily: nothing is written); the
+    // same size keeps the planes as they are.
     void resize(int width, int height);
     int width() const { return width_; }
     int height() const { return height_; }
@@ -68,8 +71,20 @@ class Frame {
     bool lazy(size_t tile, LazyPlane plane) const { return (lazy_[tile] & plane) != 0; }
     const StampData& stampAt(int x, int y, int& lane, size_t& tile) const;
 
+    // Default-initializing: resizing the planes writes nothing (a new frame's tiles all hold
+    // their clear values lazily, so no stamp is read before it is written).
+    template <class T> struct Uninitialized : std::allocator<T> {
+        template <class U> struct rebind { using other = Uninitialized<U>; };
+        Uninitialized() = default;
+        template <class U> Uninitialized(const Uninitialized<U>&) {}
+        template <class U> void construct(U* p) { ::new (static_cast<void*>(p)) U; }
+        template <class U, class... Args> void construct(U* p, Args&&... args) {
+            ::new (static_cast<void*>(p)) U(std::forward<Args>(args)...);
+        }
+    };
+
     int width_ = 0, height_ = 0, tilesX_ = 0, tilesY_ = 0;
-    std::vector<StampData> stamps_; // tile-major, then stamp rows
+    std::vector<StampData, Uninitialized<StampData>> stamps_; // tile-major, then stamp rows
     // The pending triangles: the setup parts, and per tile the addresses of its triangles in
     // them, in submission order. Rendered parts wait in spare_ for reuse.
     std::vector<std::vector<TriSetup>> parts_, spare_;
