@@ -134,7 +134,7 @@ struct Wide {
 #endif
     }
     static bool any(M m) { return bits(m) != 0; }
-    static int count(M m) { return std::popcount(bits(m)); }
+    static int count(M m) { return __builtin_popcount(bits(m)); } // no std:: (ODR across ISAs)
     // The mask whose lane j is set where bit j of `b` is.
     static M fromBits(unsigned b) {
 #if GZ_ISA_FMA

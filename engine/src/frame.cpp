@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <atomic>
 #include <stdexcept>
+#include <utility>
 
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
@@ -36,10 +37,36 @@ Frame& Frame::operator=(const Frame& other) {
     return *this;
 }
 
+Frame& Frame::operator=(Frame&& other) noexcept {
+    width_ = std::exchange(other.width_, 0);
+    height_ = std::exchange(other.height_, 0);
+    tilesX_ = std::exchange(other.tilesX_, 0);
+    tilesY_ = std::exchange(other.tilesY_, 0);
+    stamps_ = std::move(other.stamps_);
+    parts_ = std::move(other.parts_);
+    spare_ = std::move(other.spare_);
+    pending_ = std::exchange(other.pending_, 0);
+    spareRecords_ = std::exchange(other.spareRecords_, 0);
+    bins_ = std::move(other.bins_);
+    states_ = std::move(other.states_);
+    lights_ = std::move(other.lights_);
+    lazy_ = std::move(other.lazy_);
+    std::copy(std::begin(other.clearRgba_), std::end(other.clearRgba_), clearRgba_);
+    clearDepth_ = other.clearDepth_;
+    other.stamps_.clear(), other.parts_.clear(), other.spare_.clear(), other.bins_.clear();
+    other.states_.clear(), other.lights_.clear(), other.lazy_.clear();
+    return *this;
+}
+
+// Rendered parts are kept for reuse up to twice the pending limit's records (a frame's worth of
+// parts); the rest are freed, so many small draws cannot each keep a large part alive.
 void Frame::releasePending() {
     for (auto& b : bins_) b.clear();
+    constexpr size_t kSpareRecords = 2 * size_t(limits::kMaxPendingTriangles);
     for (auto& p : parts_) {
+        if (spareRecords_ + p.capacity() > kSpareRecords) continue; // freed with parts_
         p.clear();
+        spareRecords_ += p.capacity();
         spare_.push_back(std::move(p));
     }
     parts_.clear();
@@ -91,24 +118,33 @@ void Frame::binPart(const std::vector<TriSetup>& part, PartBins& bins) const {
 
 void Frame::append(std::vector<TriSetup>* parts, const PartBins* bins, size_t count,
                    tbb::task_arena& arena) {
-    arena.execute([&] {
-        tbb::parallel_for(tbb::blocked_range<size_t>(0, bins_.size(), 8),
-                          [&](const tbb::blocked_range<size_t>& range) {
-                              for (size_t tile = range.begin(); tile != range.end(); ++tile)
-                                  for (size_t p = 0; p < count; ++p)
-                                      for (uint32_t k = bins[p].start[tile];
-                                           k < bins[p].start[tile + 1]; ++k)
-                                          bins_[tile].push_back(&parts[p][bins[p].index[k]]);
-                          });
-    });
-    // Moving a vector keeps its elements where they are, so the addresses stay valid.
+    try {
+        parts_.reserve(parts_.size() + count); // so the moves below cannot throw
+        arena.execute([&] {
+            tbb::parallel_for(tbb::blocked_range<size_t>(0, bins_.size(), 8),
+                              [&](const tbb::blocked_range<size_t>& range) {
+                                  for (size_t tile = range.begin(); tile != range.end(); ++tile)
+                                      for (size_t p = 0; p < count; ++p)
+                                          for (uint32_t k = bins[p].start[tile];
+                                               k < bins[p].start[tile + 1]; ++k)
+                                              bins_[tile].push_back(&parts[p][bins[p].index[k]]);
+                              });
+        });
+    } catch (...) {
+        releasePending(); // no bin may address the caller's parts
+        throw;
+    }
+    // Moving a vector keeps its elements where they are, so the addresses stay valid. Empty
+    // parts (every triangle culled) stay with the caller.
     for (size_t p = 0; p < count; ++p) {
+        if (parts[p].empty()) continue;
         pending_ += parts[p].size();
         parts_.push_back(std::move(parts[p]));
-        parts[p].clear();
+        parts[p] = {};
         if (!spare_.empty()) {
             parts[p] = std::move(spare_.back());
             spare_.pop_back();
+            spareRecords_ -= parts[p].capacity();
         }
     }
 }

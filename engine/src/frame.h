@@ -28,8 +28,9 @@ class Frame {
     // with pending triangles cannot be copied (its bins address its own parts): std::logic_error.
     Frame(const Frame& other) { *this = other; }
     Frame& operator=(const Frame& other);
-    Frame(Frame&&) = default; // moved vectors keep their elements: the bins stay valid
-    Frame& operator=(Frame&&) = default;
+    // Moved vectors keep their elements, so the bins stay valid; the source is left empty.
+    Frame(Frame&& other) noexcept { *this = std::move(other); }
+    Frame& operator=(Frame&& other) noexcept;
 
     // Drops pending triangles. A new size makes every plane 0 (lazily: nothing is written); the
     // same size keeps the planes as they are.
@@ -88,7 +89,7 @@ class Frame {
     // The pending triangles: the setup parts, and per tile the addresses of its triangles in
     // them, in submission order. Rendered parts wait in spare_ for reuse.
     std::vector<std::vector<TriSetup>> parts_, spare_;
-    size_t pending_ = 0;
+    size_t pending_ = 0, spareRecords_ = 0; // triangles in parts_, capacity in spare_
     std::vector<std::vector<const TriSetup*>> bins_;
     std::vector<DrawStateK> states_;
     std::deque<std::vector<LightK>> lights_; // stable storage behind states_[i].shade.lights

@@ -92,6 +92,9 @@ struct Gz::Impl {
         SoaPlanes<kVertexIn> tail;
     };
     std::vector<ThreadBuffers> perThread = std::vector<ThreadBuffers>(size_t(threads));
+    // The calling thread's slot in the arena. Safe while a task using it makes no TBB call of
+    // its own (the vertex stage, setup and binning make none), so no other task can run on the
+    // thread in the middle of it.
     ThreadBuffers& thisThread() {
         return perThread[size_t(tbb::this_task_arena::current_thread_index())];
     }

@@ -4,8 +4,9 @@
 // Produces: the tile's depth and colors, stamp by stamp. Per triangle, each edge is classified
 // once against the covered stamp region in int64 (all-out: skip the triangle; all-in: drop the
 // edge); the remaining edges are stepped in int32 lanes. A wide step covers L::size lanes of a
-// 4x2 stamp: the depth test and interpolation run on the whole step under its mask; Phong steps
-// then wait in a FragmentQueue, which normalizes, lights and stores them in submission order.
+// 4x2 stamp: the depth test and interpolation run on the whole step under its mask; a Phong
+// step's covered lanes then wait, packed, in a FragmentQueue, which normalizes and lights them
+// on full vectors and stores them back in submission order.
 
 // Five half-planes per triangle and tile: the three edges and the frame's right and bottom
 // borders (stamps at the border reach past it). Each: value = a*px + b*py + c, covered if >= 0.
@@ -14,7 +15,8 @@ inline constexpr int kRasterEdges = 5;
 // From how many stamp columns on a triangle's rows are narrowed to the stamps its edges reach.
 inline constexpr int kSpanColumns = 3;
 
-// Integer min/max of this ISA's own (std::min/max instantiations would be shared between ISAs).
+// Integer min/max of this ISA's own (std::min/max instantiations would be shared between ISAs;
+// for the same reason bits are counted with the builtin, not std::popcount).
 inline constexpr int64_t minI(int64_t a, int64_t b) { return a < b ? a : b; }
 inline constexpr int64_t maxI(int64_t a, int64_t b) { return a > b ? a : b; }
 
@@ -26,7 +28,7 @@ inline typename L::F evalPlane(const Plane& p, typename L::F fx, typename L::F f
 
 // Phong fragments between raster and lighting. Fused into one loop, the raster's edge, plane
 // and varying state and the lighting's competed for registers (the loop spilled); apart, each
-// loop keeps its own. A depth-tested step's covered lanes are packed here, one after the other
+// loop keeps its own. Each step's covered lanes (after the depth test) are packed here in order
 // (small triangles cover few lanes of a stamp: on 5-pixel triangles 38% of a step's lanes were
 // covered), so the lighting runs on full vectors; lit, they are spread back to their stamps.
 // Fragments of one draw state wait here in submission order and are lit when the queue is
@@ -34,6 +36,7 @@ inline typename L::F evalPlane(const Plane& p, typename L::F fx, typename L::F f
 // writes keep their order.
 template <class L> struct FragmentQueue {
     static constexpr int kCapacity = 256; // fragments, a multiple of L::size
+    static_assert(kCapacity % L::size == 0, "whole vectors: the lighting loads are aligned");
     // Per varying, the packed fragments and room for one vector past the last one.
     alignas(64) float v[kVaryings][kCapacity + L::size];
     // Per queued step: its stamp, its first lane there and its covered lanes.
@@ -79,7 +82,7 @@ template <class L, bool Perspective> void lightQueued(FragmentQueue<L>& q) {
         put(st.g, kG);
         put(st.b, kB);
         put(st.a, kA);
-        at += std::popcount(bits);
+        at += __builtin_popcount(bits);
     }
     q.fragments = 0;
     q.steps = 0;
@@ -207,7 +210,7 @@ uint64_t drawTriangle(const TriSetup& t, const DrawStateK& ds, const TileJob& ti
                     queue.lane[queue.steps] = uint8_t(lane);
                     queue.bits[queue.steps] = uint8_t(bits);
                     ++queue.steps;
-                    queue.fragments += std::popcount(bits);
+                    queue.fragments += __builtin_popcount(bits);
                     continue;
                 }
                 L::store(st.r + lane, L::select(mask, varying(kR), L::load(st.r + lane)));

@@ -114,8 +114,9 @@ inline void lightPhong(const ShadeParams& sp, typename L::F nx, typename L::F ny
         const LightK& l = sp.lights[i];
         F ndl = dot3<L>(nx, ny, nz, F(l.lx), F(l.ly), F(l.lz));
         // Facing away in every lane: this light adds exactly +0 (diffuse max(N.L,0) = +0, no
-        // highlight), so skip it. Stamps are coherent, so this is the common case on the dark
-        // side of an object; the scalar twin skips per fragment, with the same result.
+        // highlight), so skip it. The lanes hold nearby pixels (a stamp, or a triangle's packed
+        // fragments), so this is common on the dark side of an object; the scalar twin skips
+        // per fragment, with the same result.
         const auto lit = ndl > zero;
         if (!L::any(lit)) continue;
         F diffuse = L::max(ndl, zero);
@@ -132,7 +133,7 @@ inline void lightPhong(const ShadeParams& sp, typename L::F nx, typename L::F ny
         }
         // No highlight on the side facing away from the light. x^s is evaluated only where it
         // is not negligible (x >= specularCut, see ShadeParams), and only if some lane needs it:
-        // stamps are coherent, so away from highlights no lane does.
+        // the lanes hold nearby pixels, so away from highlights no lane does.
         const F x = L::max(rdv, zero);
         const auto needPow = lit & (x >= cut);
         F specular = L::select(lit, powOfZero, zero);
