@@ -160,7 +160,8 @@ TEST(LanePermutations, CompressAndExpandAreInverseForEveryMask) {
 }
 
 // Setup (setup.cpp) takes the differences of a triangle's float varyings in float where it
-// used to take them in double and round: the same bits, for any two floats.
+// used to take them in double and round: the same bits (setup.cpp argues it for every pair;
+// sampled here over all finite exponents, subnormals included, with gaps of 0 to 40).
 TEST(SetupMath, FloatDifferenceEqualsRoundedDoubleDifference) {
     std::mt19937 rng(7);
     std::uniform_int_distribution<uint32_t> mantissa(0, (1u << 23) - 1);
