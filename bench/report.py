@@ -76,27 +76,48 @@ for arg, label in (("0", "one chunk (one thread)"), ("1048576", "1 MiB chunks in
     if b:
         lines.append(f"| {label} | {b['bytes_per_second'] / 1e6:.0f} |")
 
+# The frames run in rounds (bench/run.sh): every scene and thread setting once per round, so a
+# slow spell of this shared machine lands on one round, not on one scene. Per scene and thread
+# setting, the round with the median speed-up is shown, with the range over the rounds.
+runs = {}
+for f in frames:
+    runs.setdefault((f["image"], f["gz_threads"] == 1 and f["llvmpipe_threads"] == 1), []).append(f)
+rounds = max(len(r) for r in runs.values())
+
+
+def speedup(f):
+    return f["llvmpipe_ms_median"] / f["gz_ms_median"]
+
+
+chosen = {}
+for key, r in runs.items():
+    r = sorted(r, key=speedup)
+    chosen[key] = (r[(len(r) - 1) // 2], speedup(r[0]), speedup(r[-1]))
+
 lines += ["", "## Whole 1920x1080 frames: Gz against Mesa llvmpipe", "",
-          "Each scene renders 11 times on each side (`gz_llvmpipe SCENE --repeat 10`); times in ms, "
-          "median (best). One thread: Gz `--threads 1` against `LP_NUM_THREADS=1`; all: every core on "
-          "both sides. PSNR between the two images (8-bit RGB).", "",
-          "| scene | triangles | threads | Gz | llvmpipe | Gz speed-up | PSNR |",
-          "|---|---|---|---|---|---|---|"]
+          f"{rounds} rounds; in each, every scene renders 11 times on each side (`gz_llvmpipe SCENE "
+          "--repeat 10`). Shown per scene: the round with the median speed-up, its times in ms, "
+          "median (best) of the 11, and the range of the speed-up over the rounds. One thread: Gz "
+          "`--threads 1` against `LP_NUM_THREADS=1`; all: every core on both sides. PSNR between "
+          "the two images (8-bit RGB).", "",
+          "| scene | triangles | threads | Gz | llvmpipe | Gz speed-up | over the rounds | PSNR |",
+          "|---|---|---|---|---|---|---|---|"]
 with open(dat_path, "w") as dat:
     dat.write("# scene gz1 lp1 gz_all lp_all\n")
-    by_scene = {}
-    for f in frames:
-        by_scene.setdefault(f["image"], {})[f["gz_threads"] == 1 and f["llvmpipe_threads"] == 1] = f
-    for f in frames:
-        t = "1" if f["gz_threads"] == 1 else f"all ({f['gz_threads']})"
-        psnr = "identical" if f["psnr_db"] is None else f"{f['psnr_db']:.1f} dB"
-        lines.append(f"| {f['image'].rsplit('.', 1)[0]} | {f['triangles']} | {t} | "
-                     f"{f['gz_ms_median']:.1f} ({f['gz_ms_best']:.1f}) | "
-                     f"{f['llvmpipe_ms_median']:.1f} ({f['llvmpipe_ms_best']:.1f}) | "
-                     f"{f['llvmpipe_ms_median'] / f['gz_ms_median']:.2f}x | {psnr} |")
-    for name, runs in by_scene.items():
-        one, every = runs.get(True), runs.get(False)
-        if one and every:
+    names = list(dict.fromkeys(f["image"] for f in frames))
+    for name in names:
+        for one in (True, False):
+            if (name, one) not in chosen:
+                continue
+            f, lo, hi = chosen[(name, one)]
+            t = "1" if one else f"all ({f['gz_threads']})"
+            psnr = "identical" if f["psnr_db"] is None else f"{f['psnr_db']:.1f} dB"
+            lines.append(f"| {name.rsplit('.', 1)[0]} | {f['triangles']} | {t} | "
+                         f"{f['gz_ms_median']:.1f} ({f['gz_ms_best']:.1f}) | "
+                         f"{f['llvmpipe_ms_median']:.1f} ({f['llvmpipe_ms_best']:.1f}) | "
+                         f"{speedup(f):.2f}x | {lo:.2f}-{hi:.2f}x | {psnr} |")
+        if (name, True) in chosen and (name, False) in chosen:
+            one, every = chosen[(name, True)][0], chosen[(name, False)][0]
             dat.write(f"{name.rsplit('.', 1)[0]} {one['gz_ms_median']} {one['llvmpipe_ms_median']} "
                       f"{every['gz_ms_median']} {every['llvmpipe_ms_median']}\n")
 

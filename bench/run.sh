@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Regenerates bench/results.md and bench/results.png: the micro-benchmarks and the whole-frame
 # race against Mesa llvmpipe, in one run on this machine. Takes a few minutes.
-#   bench/run.sh            (as root on Debian 12; BUILD=dir to use another build folder)
+#   bench/run.sh            (as root on Debian 12; BUILD=dir to use another build folder,
+#                            ROUNDS=n for n rounds of the frame race, default 3)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 build=${BUILD:-build}
@@ -23,12 +24,16 @@ echo "micro-benchmarks..." >&2
 "$build/bin/gz_bench" --benchmark_min_time=0.5 --benchmark_repetitions=5 \
     --benchmark_report_aggregates_only=true --benchmark_format=json >"$out/micro.json"
 
-echo "whole frames, Gz and llvmpipe side by side..." >&2
+# In rounds, so a slow spell of the machine lands on one round (report.py takes the median).
+rounds=${ROUNDS:-3}
+echo "whole frames, Gz and llvmpipe side by side, $rounds rounds..." >&2
 : >"$out/frames.jsonl"
-for scene in sphere_8k sphere_500k teapot_gouraud teapot_phong overdraw_4x; do
-    for threads in 1 0; do # one thread each (LP_NUM_THREADS=1), then all threads on both sides
-        "$build/bin/gz_llvmpipe" "$build/bench/scenes/$scene.scene" --repeat 10 --threads "$threads" |
-            grep '^{"peer"' >>"$out/frames.jsonl"
+for round in $(seq "$rounds"); do
+    for scene in sphere_8k sphere_500k teapot_gouraud teapot_phong overdraw_4x; do
+        for threads in 1 0; do # one thread each (LP_NUM_THREADS=1), then all threads both sides
+            "$build/bin/gz_llvmpipe" "$build/bench/scenes/$scene.scene" --repeat 10 \
+                --threads "$threads" | grep '^{"peer"' >>"$out/frames.jsonl"
+        done
     done
 done
 
