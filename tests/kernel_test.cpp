@@ -10,9 +10,11 @@
 
 #include <bit>
 #include <cmath>
+#include <cstddef>
 #include <cstring>
 #include <limits>
 #include <random>
+#include <utility>
 #include <vector>
 
 namespace gz {
@@ -343,6 +345,79 @@ TEST(RasterKernel, EveryStampMaskWritesExactlyItsLanes) {
                 }
             }
         }
+}
+
+// Setup in lanes (setup.inl, where an ISA has it) against setup.cpp's scalar code: the same
+// records, bit for bit, and the same order, over triangles of every kind the fast path sorts
+// out: inside, clipped by the near and far planes and the guard band, wholly outside, w <= 0,
+// zero area, both windings, sub-pixel and frame-sized, snapped coordinates on rounding ties,
+// NaN corners; indexed and not, at every offset and group remainder.
+TEST(SetupKernel, LanesGiveTheScalarRecords) {
+    std::mt19937 rng(11);
+    std::uniform_real_distribution<float> u(-1.f, 1.f), c(0.f, 1.f);
+    std::uniform_int_distribution<int> kind(0, 9), tie(-16384, 16384);
+    const int W = 1920, H = 1080;
+    const size_t triangles = 6000, n = 3 * triangles;
+    std::vector<std::vector<float>> planes(kVertexOut, std::vector<float>(n));
+    for (size_t t = 0; t < triangles; ++t) {
+        const int k = kind(rng);
+        const float spread = k == 0 ? 6.f : k == 1 ? 0.002f : 1.2f; // beyond the guard band / tiny
+        float cx = u(rng), cy = u(rng);
+        for (int v = 0; v < 3; ++v) {
+            const size_t at = 3 * t + size_t(v);
+            float w = 0.5f + 2 * c(rng);
+            if (k == 2 && v == 0) w = -w;  // behind the eye
+            if (k == 3 && v == 1) w = 0.f; // on the eye plane
+            float x = (cx + spread * u(rng)) * w, y = (cy + spread * u(rng)) * w;
+            float z = (k == 4 ? 1.5f * u(rng) : 0.9f * u(rng)) * w; // near and far planes
+            if (k == 5) { // on a 1/16384 NDC grid, w = 1: snapped x on half-integer ties
+                w = 1.f;
+                x = float(tie(rng)) / 16384.f, y = float(tie(rng)) / 16384.f, z = 0.f;
+            }
+            if (k == 6 && v == 2)
+                x = planes[kOutCx][at - 1], y = planes[kOutCy][at - 1],
+                w = planes[kOutCw][at - 1]; // a repeated corner: zero area
+            if (k == 7 && v == 1) x = std::numeric_limits<float>::quiet_NaN();
+            planes[kOutCx][at] = x, planes[kOutCy][at] = y, planes[kOutCz][at] = z;
+            planes[kOutCw][at] = w;
+            for (int q = 0; q < kVaryings; ++q) planes[kOutVaryings + q][at] = 2 * c(rng) - 0.5f;
+        }
+    }
+    std::vector<uint32_t> indices(n);
+    for (size_t i = 0; i < n; ++i) indices[i] = uint32_t((i * 7919) % n); // a permutation
+    const float* ptrs[kVertexOut];
+    for (int p = 0; p < kVertexOut; ++p) ptrs[p] = planes[p].data();
+    const SetupTarget target{W, H, 5};
+    const auto same = [](const std::vector<TriSetup>& a, const std::vector<TriSetup>& b) {
+        if (a.size() != b.size()) return false;
+        constexpr size_t bytes = offsetof(TriSetup, state) + sizeof(uint32_t); // not the padding
+        for (size_t i = 0; i < a.size(); ++i)
+            if (std::memcmp(&a[i], &b[i], bytes) != 0) return false;
+        return true;
+    };
+    bool laneKernel = false;
+    for (const IsaKernels& isa : isaLevels())
+        for (const Kernels* k : {isa.wide, isa.scalar}) {
+            laneKernel = laneKernel || k->setup != nullptr;
+            for (const uint32_t* idx : {static_cast<const uint32_t*>(nullptr),
+                                        static_cast<const uint32_t*>(indices.data())})
+                for (const auto& [first, count] :
+                     {std::pair<size_t, size_t>{0, triangles}, {1, 5}, {3, 2}, {5, 7}, {17, 1}}) {
+                    std::vector<TriSetup> want, got;
+                    setupTriangles(ptrs, idx, first, count, target, want);
+                    SetupScratch scratch;
+                    setupTriangles(*k, scratch, ptrs, idx, first, count, target, got);
+                    EXPECT_TRUE(same(want, got)) << isa.name << " indexed=" << (idx != nullptr)
+                                                 << " first=" << first << " count=" << count;
+                    if (count == triangles) {
+                        EXPECT_GT(want.size(), triangles / 2); // most are set up ...
+                        EXPECT_LT(want.size(), triangles);     // ... some are not
+                    }
+                }
+        }
+    if (simd::cpuHasAvx2Fma()) {
+        EXPECT_TRUE(laneKernel) << "no ISA level set up in lanes: nothing was compared";
+    }
 }
 
 } // namespace

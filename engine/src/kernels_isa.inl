@@ -12,12 +12,22 @@ namespace gz::GZ_ISA {
 
 #include "raster.inl"
 
-template <class L> const Kernels& kernelTable() {
-    static const Kernels table{&vertexKernel<L>, &renderTileKernel<L>, &shadeKernel<L>};
+#if GZ_ISA_FMA
+#include "setup.inl"
+#endif
+
+template <class L> const Kernels& kernelTable(void (*setup)(const SetupJob&)) {
+    static const Kernels table{&vertexKernel<L>, &renderTileKernel<L>, &shadeKernel<L>, setup};
     return table;
 }
 
-const Kernels& wideKernels() { return kernelTable<Wide>(); }
-const Kernels& scalarKernels() { return kernelTable<Scalar>(); }
+// Setup in lanes under AVX2 for the wide kernels; the scalar twin (and the baseline) use
+// setup.cpp's scalar code, which computes the same bits.
+#if GZ_ISA_FMA
+const Kernels& wideKernels() { return kernelTable<Wide>(&setupKernel); }
+#else
+const Kernels& wideKernels() { return kernelTable<Wide>(nullptr); }
+#endif
+const Kernels& scalarKernels() { return kernelTable<Scalar>(nullptr); }
 
 } // namespace gz::GZ_ISA

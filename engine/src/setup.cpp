@@ -76,6 +76,20 @@ struct VertexVaryings {
     float corner(int i, int k) const { return planes[kOutVaryings + k][vertex[i]]; }
 };
 
+// The record's varyings from its corners (corner[i]: which of vary's corners is the record's
+// vertex i). In the corners' own type: for floats this is float arithmetic, and the same bits
+// as in double: the difference of two floats whose exponents are at most 28 apart is exact in
+// double (53 bits), and one further apart rounds to the larger operand either way.
+template <class Varyings>
+void writeVaryings(TriSetup& t, const Varyings& vary, const int (&corner)[3]) {
+    for (int k = 0; k < kVaryings; ++k) {
+        const auto c0 = vary.corner(corner[0], k);
+        t.v0[k] = float(c0);
+        t.d1[k] = float(vary.corner(corner[1], k) - c0);
+        t.d2[k] = float(vary.corner(corner[2], k) - c0);
+    }
+}
+
 class TriangleEmitter {
   public:
     TriangleEmitter(const SetupTarget& t, std::vector<TriSetup>& out) : target_(t), out_(out) {}
@@ -145,15 +159,7 @@ class TriangleEmitter {
         t.rw = basis.of(invW);
         t.q1 = basis.of(q1);
         t.q2 = basis.of(q2);
-        // In the corners' own type. For floats this is float arithmetic, and the same bits as
-        // in double: the difference of two floats whose exponents are at most 28 apart is exact
-        // in double (53 bits), and one further apart rounds to the larger operand either way.
-        for (int k = 0; k < kVaryings; ++k) {
-            const auto c0 = vary.corner(corner[0], k);
-            t.v0[k] = float(c0);
-            t.d1[k] = float(vary.corner(corner[1], k) - c0);
-            t.d2[k] = float(vary.corner(corner[2], k) - c0);
-        }
+        writeVaryings(t, vary, corner);
         t.state = target_.state;
         out_.push_back(t);
     }
@@ -193,32 +199,76 @@ void clipAndEmit(const ClipVertex (&tri)[3], unsigned outsideMask, const ClipPla
                      ClippedVaryings{{&poly[0], &poly[i], &poly[i + 1]}});
 }
 
+// One triangle, clipped if it needs to be.
+void setupOne(const float* const* vertexOut, const uint32_t* indices, size_t t,
+              const ClipPlanes& planes, TriangleEmitter& emitter) {
+    ClipVertex tri[3]; // positions; varyings only if clipped
+    VertexVaryings vary{vertexOut, {}};
+    unsigned outside[3] = {0, 0, 0};
+    for (int k = 0; k < 3; ++k) {
+        const size_t vi = indices ? indices[3 * t + k] : 3 * t + k;
+        vary.vertex[k] = vi;
+        for (int c = 0; c < 4; ++c) tri[k].p[c] = vertexOut[kOutCx + c][vi];
+        for (int plane = 0; plane < kClipPlanes; ++plane)
+            if (!(planes.distance(tri[k], plane) >= 0)) outside[k] |= 1u << plane;
+    }
+    if (outside[0] & outside[1] & outside[2]) return; // wholly outside one plane
+    const unsigned any = outside[0] | outside[1] | outside[2];
+    if (any == 0) {
+        emitter.emit(&tri[0], &tri[1], &tri[2], vary);
+    } else {
+        for (int k = 0; k < 3; ++k)
+            for (int c = 0; c < kVaryings; ++c) tri[k].v[c] = vary.corner(k, c);
+        clipAndEmit(tri, any, planes, emitter);
+    }
+}
+
+ClipPlanes clipPlanes(const SetupTarget& target) {
+    return {1.0 + 2.0 * limits::kGuardBandPixels / target.width,
+            1.0 + 2.0 * limits::kGuardBandPixels / target.height};
+}
+
 } // namespace
 
 void setupTriangles(const float* const* vertexOut, const uint32_t* indices, size_t first,
                     size_t count, const SetupTarget& target, std::vector<TriSetup>& out) {
-    const ClipPlanes planes{1.0 + 2.0 * limits::kGuardBandPixels / target.width,
-                            1.0 + 2.0 * limits::kGuardBandPixels / target.height};
+    const ClipPlanes planes = clipPlanes(target);
     TriangleEmitter emitter(target, out);
-    for (size_t t = first; t < first + count; ++t) {
-        ClipVertex tri[3]; // positions; varyings only if clipped
-        VertexVaryings vary{vertexOut, {}};
-        unsigned outside[3] = {0, 0, 0};
-        for (int k = 0; k < 3; ++k) {
-            const size_t vi = indices ? indices[3 * t + k] : 3 * t + k;
-            vary.vertex[k] = vi;
-            for (int c = 0; c < 4; ++c) tri[k].p[c] = vertexOut[kOutCx + c][vi];
-            for (int plane = 0; plane < kClipPlanes; ++plane)
-                if (!(planes.distance(tri[k], plane) >= 0)) outside[k] |= 1u << plane;
-        }
-        if (outside[0] & outside[1] & outside[2]) continue; // wholly outside one plane
-        const unsigned any = outside[0] | outside[1] | outside[2];
-        if (any == 0) {
-            emitter.emit(&tri[0], &tri[1], &tri[2], vary);
-        } else {
-            for (int k = 0; k < 3; ++k)
-                for (int c = 0; c < kVaryings; ++c) tri[k].v[c] = vary.corner(k, c);
-            clipAndEmit(tri, any, planes, emitter);
+    for (size_t t = first; t < first + count; ++t) setupOne(vertexOut, indices, t, planes, emitter);
+}
+
+void setupTriangles(const Kernels& kernels, SetupScratch& scratch, const float* const* vertexOut,
+                    const uint32_t* indices, size_t first, size_t count, const SetupTarget& target,
+                    std::vector<TriSetup>& out) {
+    if (!kernels.setup) return setupTriangles(vertexOut, indices, first, count, target, out);
+    const ClipPlanes planes = clipPlanes(target);
+    if (scratch.status.size() < count) scratch.status.resize(count);
+    if (scratch.records.size() < count) scratch.records.resize(count);
+    const SetupJob job{{vertexOut[kOutCx], vertexOut[kOutCy], vertexOut[kOutCz], vertexOut[kOutCw]},
+                       indices,
+                       first,
+                       count,
+                       target.width,
+                       target.height,
+                       planes.gx,
+                       planes.gy,
+                       scratch.status.data(),
+                       scratch.records.data()};
+    kernels.setup(job);
+    TriangleEmitter emitter(target, out);
+    for (size_t i = 0; i < count; ++i) {
+        const uint8_t status = scratch.status[i];
+        const size_t t = first + i;
+        if (status & kSetupRecord) {
+            TriSetup& r = out.emplace_back(scratch.records[i]);
+            VertexVaryings vary{vertexOut, {}};
+            for (int k = 0; k < 3; ++k) vary.vertex[k] = indices ? indices[3 * t + k] : 3 * t + k;
+            const bool swapped = (status & kSetupSwapped) != 0;
+            const int corner[3] = {0, swapped ? 2 : 1, swapped ? 1 : 2};
+            writeVaryings(r, vary, corner);
+            r.state = target.state;
+        } else if (status & kSetupClip) {
+            setupOne(vertexOut, indices, t, planes, emitter);
         }
     }
 }

@@ -19,6 +19,9 @@
 // - Planes, relative to the snapped vertex 0 (refX = X0/256 - 1/2, so fx = px - refX is the
 //   pixel center's offset from it, exact in float): the API depth (linear on screen), 1/w,
 //   lambda1/w1 and lambda2/w2 (affine on screen, for perspective-correct barycentrics).
+// The scalar code here does all of it in double. Under AVX2 the wide kernels set up the
+// triangles that need no clipping four at a time (setup.inl), with the same operations in
+// double lanes: the same records (tests/kernel_test.cpp SetupKernel).
 #pragma once
 
 #include "kernels.h"
@@ -34,8 +37,18 @@ struct SetupTarget {
 };
 
 // Sets up triangles [first, first + count) of `indices` (three per triangle; null: vertex
-// 3t, 3t+1, 3t+2) and appends them to `out`. `clipVaryings` points at kVertexOut planes.
+// 3t, 3t+1, 3t+2) and appends them to `out`. `vertexOut` points at kVertexOut planes.
 void setupTriangles(const float* const* vertexOut, const uint32_t* indices, size_t first,
                     size_t count, const SetupTarget& target, std::vector<TriSetup>& out);
+
+// The same records, with the triangles that need no clipping set up by kernels.setup (in
+// lanes, setup.inl) where the kernels have it; `scratch` holds its output between the two.
+struct SetupScratch {
+    std::vector<uint8_t> status;
+    std::vector<TriSetup> records;
+};
+void setupTriangles(const Kernels& kernels, SetupScratch& scratch, const float* const* vertexOut,
+                    const uint32_t* indices, size_t first, size_t count, const SetupTarget& target,
+                    std::vector<TriSetup>& out);
 
 } // namespace gz
