@@ -241,7 +241,8 @@ template <class L> uint64_t renderTileKernel(const TileJob& tile) {
     constexpr size_t kAhead = 4;
     const auto prefetch = [&](size_t i) {
         const char* p = reinterpret_cast<const char*>(tile.tris[i]);
-        for (size_t at = 0; at < sizeof(TriSetup); at += 64) __builtin_prefetch(p + at);
+        // Every line the record touches: records are 8-byte aligned, so one may span five.
+        for (size_t at = 0; at < sizeof(TriSetup) + 63; at += 64) __builtin_prefetch(p + at);
     };
     for (size_t i = 0; i < kAhead && i < tile.count; ++i) prefetch(i);
     FragmentQueue<L> queue;
