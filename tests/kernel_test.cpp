@@ -239,7 +239,7 @@ struct TileRun {
     uint64_t written;
 };
 
-TileRun runTile(const Kernels& k, const std::vector<TriSetup>& tris, const DrawStateK& ds,
+TileRun runTile(const Kernels& k, const TriList& tris, const DrawStateK& ds,
                 const std::vector<StampData>& initial, int frameW, int frameH) {
     TileRun run{initial, 0};
     std::vector<const TriSetup*> order(tris.size());
@@ -256,7 +256,7 @@ bool sameStamps(const std::vector<StampData>& a, const std::vector<StampData>& b
 
 // Random triangles in clip space (some crossing the near plane, the frame edges, the guard band)
 // with random varyings, through the shared setup into one 64x64 tile.
-std::vector<TriSetup> randomTriangles(uint32_t seed, int count, int frameW, int frameH) {
+TriList randomTriangles(uint32_t seed, int count, int frameW, int frameH) {
     std::mt19937 rng(seed);
     std::uniform_real_distribution<float> u(-1.3f, 1.3f), c(0.f, 1.f);
     const size_t n = size_t(count) * 3;
@@ -271,7 +271,7 @@ std::vector<TriSetup> randomTriangles(uint32_t seed, int count, int frameW, int 
     }
     const float* ptrs[kVertexOut];
     for (int p = 0; p < kVertexOut; ++p) ptrs[p] = planes[p].data();
-    std::vector<TriSetup> tris;
+    TriList tris;
     setupTriangles(ptrs, nullptr, 0, size_t(count), {frameW, frameH, 0}, tris);
     return tris;
 }
@@ -290,7 +290,7 @@ TEST(RasterKernel, WideEqualsScalarOnRandomTriangles) {
     const ShadeParams sp{lights, 2, 0.1f, 12.f};
     // A 61x58 frame inside one tile: stamps straddle its right and bottom borders.
     const int W = 61, H = 58;
-    const std::vector<TriSetup> tris = randomTriangles(4, 300, W, H);
+    const TriList tris = randomTriangles(4, 300, W, H);
     ASSERT_GT(tris.size(), 200u);
     std::vector<StampData> initial(limits::kStampsPerTile);
     for (StampData& s : initial)
@@ -318,7 +318,7 @@ TEST(RasterKernel, EveryStampMaskWritesExactlyItsLanes) {
     }
     const float* ptrs[kVertexOut];
     for (int p = 0; p < kVertexOut; ++p) ptrs[p] = planes[p].data();
-    std::vector<TriSetup> tris;
+    TriList tris;
     setupTriangles(ptrs, nullptr, 0, 1, {4, 2, 0}, tris);
     ASSERT_EQ(tris.size(), 1u);
     LightK light{0, 0, 1, 0.5f, 0.5f, 0.5f, 0.5f, 0.5f, 0.5f};
@@ -388,7 +388,7 @@ TEST(SetupKernel, LanesGiveTheScalarRecords) {
     const float* ptrs[kVertexOut];
     for (int p = 0; p < kVertexOut; ++p) ptrs[p] = planes[p].data();
     const SetupTarget target{W, H, 5};
-    const auto same = [](const std::vector<TriSetup>& a, const std::vector<TriSetup>& b) {
+    const auto same = [](const TriList& a, const TriList& b) {
         if (a.size() != b.size()) return false;
         constexpr size_t bytes = offsetof(TriSetup, state) + sizeof(uint32_t); // not the padding
         for (size_t i = 0; i < a.size(); ++i)
@@ -403,10 +403,9 @@ TEST(SetupKernel, LanesGiveTheScalarRecords) {
                                         static_cast<const uint32_t*>(indices.data())})
                 for (const auto& [first, count] :
                      {std::pair<size_t, size_t>{0, triangles}, {1, 5}, {3, 2}, {5, 7}, {17, 1}}) {
-                    std::vector<TriSetup> want, got;
+                    TriList want, got;
                     setupTriangles(ptrs, idx, first, count, target, want);
-                    SetupScratch scratch;
-                    setupTriangles(*k, scratch, ptrs, idx, first, count, target, got);
+                    setupTriangles(*k, ptrs, idx, first, count, target, got);
                     EXPECT_TRUE(same(want, got)) << isa.name << " indexed=" << (idx != nullptr)
                                                  << " first=" << first << " count=" << count;
                     if (count == triangles) {

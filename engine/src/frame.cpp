@@ -99,7 +99,7 @@ uint32_t Frame::addState(const DrawStateK& state, const std::vector<LightK>& lig
     return uint32_t(states_.size() - 1);
 }
 
-void Frame::binPart(const std::vector<TriSetup>& part, PartBins& bins) const {
+void Frame::binPart(const TriList& part, PartBins& bins) const {
     // A counting sort by tile: count each tile's entries, then place them in order.
     const size_t tiles = bins_.size();
     bins.start.assign(tiles + 1, 0);
@@ -116,8 +116,7 @@ void Frame::binPart(const std::vector<TriSetup>& part, PartBins& bins) const {
         forTiles(part[i], [&](size_t tile) { bins.index[next[tile]++] = uint32_t(i); });
 }
 
-void Frame::append(std::vector<TriSetup>* parts, const PartBins* bins, size_t count,
-                   tbb::task_arena& arena) {
+void Frame::append(TriList* parts, const PartBins* bins, size_t count, tbb::task_arena& arena) {
     try {
         parts_.reserve(parts_.size() + count); // so the moves below cannot throw
         arena.execute([&] {

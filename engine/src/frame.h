@@ -9,6 +9,8 @@
 #pragma once
 
 #include "kernels.h"
+#include "setup.h"
+#include "uninitialized.h"
 
 #include <gz/image.h>
 
@@ -51,9 +53,8 @@ class Frame {
         std::vector<uint32_t> start; // per tile, where its entries begin in `index` (and the end)
         std::vector<uint32_t> index; // triangles of the part, by tile, in order
     };
-    void binPart(const std::vector<TriSetup>& part, PartBins& bins) const;
-    void append(std::vector<TriSetup>* parts, const PartBins* bins, size_t count,
-                tbb::task_arena& arena);
+    void binPart(const TriList& part, PartBins& bins) const;
+    void append(TriList* parts, const PartBins* bins, size_t count, tbb::task_arena& arena);
     // Renders every pending triangle; returns the fragments written.
     uint64_t render(const Kernels& kernels, tbb::task_arena& arena);
 
@@ -72,23 +73,13 @@ class Frame {
     bool lazy(size_t tile, LazyPlane plane) const { return (lazy_[tile] & plane) != 0; }
     const StampData& stampAt(int x, int y, int& lane, size_t& tile) const;
 
-    // Default-initializing: resizing the planes writes nothing (a new frame's tiles all hold
-    // their clear values lazily, so no stamp is read before it is written).
-    template <class T> struct Uninitialized : std::allocator<T> {
-        template <class U> struct rebind { using other = Uninitialized<U>; };
-        Uninitialized() = default;
-        template <class U> Uninitialized(const Uninitialized<U>&) {}
-        template <class U> void construct(U* p) { ::new (static_cast<void*>(p)) U; }
-        template <class U, class... Args> void construct(U* p, Args&&... args) {
-            ::new (static_cast<void*>(p)) U(std::forward<Args>(args)...);
-        }
-    };
-
     int width_ = 0, height_ = 0, tilesX_ = 0, tilesY_ = 0;
+    // Default-initialized: resizing writes nothing (a new frame's tiles hold their clear values
+    // lazily, so no stamp is read before it is written).
     std::vector<StampData, Uninitialized<StampData>> stamps_; // tile-major, then stamp rows
     // The pending triangles: the setup parts, and per tile the addresses of its triangles in
     // them, in submission order. Rendered parts wait in spare_ for reuse.
-    std::vector<std::vector<TriSetup>> parts_, spare_;
+    std::vector<TriList> parts_, spare_;
     size_t pending_ = 0, spareRecords_ = 0; // triangles in parts_, capacity in spare_
     std::vector<std::vector<const TriSetup*>> bins_;
     std::vector<DrawStateK> states_;

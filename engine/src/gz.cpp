@@ -83,14 +83,13 @@ struct Gz::Impl {
 
     // Buffers kept between draws: the vertex stage's output for an indexed mesh, setup blocks,
     // and per thread of the arena a block of an unindexed mesh's vertex stage output and the
-    // zero-padded copy of a last partial stamp of input, and the setup kernel's output.
+    // zero-padded copy of a last partial stamp of input.
     SoaPlanes<kVertexOut> vout;
-    std::vector<std::vector<TriSetup>> setupParts;
+    std::vector<TriList> setupParts;
     std::vector<Frame::PartBins> setupBins;
     struct ThreadBuffers {
         SoaPlanes<kVertexOut> vout;
         SoaPlanes<kVertexIn> tail;
-        SetupScratch setup;
     };
     std::vector<ThreadBuffers> perThread = std::vector<ThreadBuffers>(size_t(threads));
     // The calling thread's slot in the arena. Safe while a task using it makes no TBB call of
@@ -238,11 +237,9 @@ void Gz::Impl::runSetup(const float* const* vo, const uint32_t* indices, const V
                 for (int p = 0; p < kVertexOut; ++p)
                     j.out[p] = buffers.vout.plane(p), blockOut[p] = buffers.vout.plane(p);
                 vertexRange(j, 3 * triangles, buffers.tail);
-                setupTriangles(*kernels, buffers.setup, blockOut, nullptr, 0, triangles, target,
-                               setupParts[b]);
+                setupTriangles(*kernels, blockOut, nullptr, 0, triangles, target, setupParts[b]);
             } else {
-                setupTriangles(*kernels, thisThread().setup, vo, indices, begin, triangles, target,
-                               setupParts[b]);
+                setupTriangles(*kernels, vo, indices, begin, triangles, target, setupParts[b]);
             }
             frame.binPart(setupParts[b], setupBins[b]);
         });

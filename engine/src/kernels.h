@@ -108,27 +108,27 @@ struct ShadeJob {
 
 // Setup's fast path (setup.inl): the triangles that need no clipping, set up in lanes. The rest
 // is setup.cpp's, which calls it (setup.h).
-enum SetupStatus : uint8_t {
-    kSetupCulled = 0,  // no record (zero area, outside the frame, not finite)
-    kSetupRecord = 1,  // records[i] holds the triangle but for its varyings and state
-    kSetupClip = 2,    // some corner is outside a clip plane: for the clipper
-    kSetupSwapped = 4, // with kSetupRecord: corners 1 and 2 swapped to make the area positive
-};
 struct SetupJob {
-    const float* clip[4];    // the vertex stage's clip-space x, y, z, w planes
-    const uint32_t* indices; // three per triangle; null: consecutive triples
-    size_t first, count;     // the triangles
-    int width, height;       // the frame
-    double guardX, guardY;   // the guard band: |x| <= guardX w, |y| <= guardY w
-    uint8_t* status;         // out, count entries: SetupStatus
-    TriSetup* records;       // out, count entries
+    const float* clip[4];             // the vertex stage's clip-space x, y, z, w planes
+    const float* varyings[kVaryings]; // and its varyings
+    const uint32_t* indices;          // three per triangle; null: consecutive triples
+    size_t first, count;              // the triangles
+    int width, height;                // the frame
+    double guardX, guardY;            // the guard band: |x| <= guardX w, |y| <= guardY w
+    uint32_t state;                   // for the records
+    TriSetup* out;                    // room for `count` records
+};
+// Triangles done from `first` on (up to the first that needs clipping, which is left to the
+// caller), and the records written for them (culled ones have none).
+struct SetupDone {
+    size_t triangles, records;
 };
 
 struct Kernels {
     void (*vertexStage)(const VertexJob&);
     uint64_t (*renderTile)(const TileJob&); // returns the fragments written
     void (*shade)(const ShadeJob&);
-    void (*setup)(const SetupJob&); // null: setup.cpp's scalar code sets up every triangle
+    SetupDone (*setup)(const SetupJob&); // null: setup.cpp's scalar code does every triangle
 };
 
 // The resolved ISA for a request (Auto: AVX2+FMA where the CPU has it, else the baseline).

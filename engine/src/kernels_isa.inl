@@ -16,7 +16,7 @@ namespace gz::GZ_ISA {
 #include "setup.inl"
 #endif
 
-template <class L> const Kernels& kernelTable(void (*setup)(const SetupJob&)) {
+template <class L> const Kernels& kernelTable(SetupDone (*setup)(const SetupJob&)) {
     static const Kernels table{&vertexKernel<L>, &renderTileKernel<L>, &shadeKernel<L>, setup};
     return table;
 }

@@ -92,7 +92,7 @@ void writeVaryings(TriSetup& t, const Varyings& vary, const int (&corner)[3]) {
 
 class TriangleEmitter {
   public:
-    TriangleEmitter(const SetupTarget& t, std::vector<TriSetup>& out) : target_(t), out_(out) {}
+    TriangleEmitter(const SetupTarget& t, TriList& out) : target_(t), out_(out) {}
 
     // Projects, snaps and sets up one triangle whose corners are all inside the clip volume
     // (w > 0). `vary` holds the corners' varyings in the same order.
@@ -166,7 +166,7 @@ class TriangleEmitter {
 
   private:
     const SetupTarget& target_;
-    std::vector<TriSetup>& out_;
+    TriList& out_;
 };
 
 // Sutherland–Hodgman against every plane some vertex is outside of, then a fan.
@@ -231,45 +231,41 @@ ClipPlanes clipPlanes(const SetupTarget& target) {
 } // namespace
 
 void setupTriangles(const float* const* vertexOut, const uint32_t* indices, size_t first,
-                    size_t count, const SetupTarget& target, std::vector<TriSetup>& out) {
+                    size_t count, const SetupTarget& target, TriList& out) {
     const ClipPlanes planes = clipPlanes(target);
     TriangleEmitter emitter(target, out);
     for (size_t t = first; t < first + count; ++t) setupOne(vertexOut, indices, t, planes, emitter);
 }
 
-void setupTriangles(const Kernels& kernels, SetupScratch& scratch, const float* const* vertexOut,
-                    const uint32_t* indices, size_t first, size_t count, const SetupTarget& target,
-                    std::vector<TriSetup>& out) {
+void setupTriangles(const Kernels& kernels, const float* const* vertexOut, const uint32_t* indices,
+                    size_t first, size_t count, const SetupTarget& target, TriList& out) {
     if (!kernels.setup) return setupTriangles(vertexOut, indices, first, count, target, out);
     const ClipPlanes planes = clipPlanes(target);
-    if (scratch.status.size() < count) scratch.status.resize(count);
-    if (scratch.records.size() < count) scratch.records.resize(count);
-    const SetupJob job{{vertexOut[kOutCx], vertexOut[kOutCy], vertexOut[kOutCz], vertexOut[kOutCw]},
-                       indices,
-                       first,
-                       count,
-                       target.width,
-                       target.height,
-                       planes.gx,
-                       planes.gy,
-                       scratch.status.data(),
-                       scratch.records.data()};
-    kernels.setup(job);
     TriangleEmitter emitter(target, out);
-    for (size_t i = 0; i < count; ++i) {
-        const uint8_t status = scratch.status[i];
-        const size_t t = first + i;
-        if (status & kSetupRecord) {
-            TriSetup& r = out.emplace_back(scratch.records[i]);
-            VertexVaryings vary{vertexOut, {}};
-            for (int k = 0; k < 3; ++k) vary.vertex[k] = indices ? indices[3 * t + k] : 3 * t + k;
-            const bool swapped = (status & kSetupSwapped) != 0;
-            const int corner[3] = {0, swapped ? 2 : 1, swapped ? 1 : 2};
-            writeVaryings(r, vary, corner);
-            r.state = target.state;
-        } else if (status & kSetupClip) {
-            setupOne(vertexOut, indices, t, planes, emitter);
-        }
+    SetupJob job{{vertexOut[kOutCx], vertexOut[kOutCy], vertexOut[kOutCz], vertexOut[kOutCw]},
+                 {},
+                 indices,
+                 first,
+                 count,
+                 target.width,
+                 target.height,
+                 planes.gx,
+                 planes.gy,
+                 target.state,
+                 nullptr};
+    for (int k = 0; k < kVaryings; ++k) job.varyings[k] = vertexOut[kOutVaryings + k];
+    for (size_t t = first, end = first + count; t < end;) {
+        // The kernel writes straight into the list (growing it writes nothing); it stops
+        // before a triangle that needs clipping, which the scalar code here sets up.
+        const size_t base = out.size();
+        out.resize(base + (end - t));
+        job.first = t;
+        job.count = end - t;
+        job.out = out.data() + base;
+        const SetupDone done = kernels.setup(job);
+        out.resize(base + done.records);
+        t += done.triangles;
+        if (t < end) setupOne(vertexOut, indices, t++, planes, emitter);
     }
 }
 

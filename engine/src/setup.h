@@ -25,6 +25,7 @@
 #pragma once
 
 #include "kernels.h"
+#include "uninitialized.h"
 
 #include <cstdint>
 #include <vector>
@@ -36,19 +37,17 @@ struct SetupTarget {
     uint32_t state;    // the draw state the triangles use
 };
 
+// Triangle records; growing the list writes nothing, so the setup kernel writes each record once.
+using TriList = std::vector<TriSetup, Uninitialized<TriSetup>>;
+
 // Sets up triangles [first, first + count) of `indices` (three per triangle; null: vertex
 // 3t, 3t+1, 3t+2) and appends them to `out`. `vertexOut` points at kVertexOut planes.
 void setupTriangles(const float* const* vertexOut, const uint32_t* indices, size_t first,
-                    size_t count, const SetupTarget& target, std::vector<TriSetup>& out);
+                    size_t count, const SetupTarget& target, TriList& out);
 
 // The same records, with the triangles that need no clipping set up by kernels.setup (in
-// lanes, setup.inl) where the kernels have it; `scratch` holds its output between the two.
-struct SetupScratch {
-    std::vector<uint8_t> status;
-    std::vector<TriSetup> records;
-};
-void setupTriangles(const Kernels& kernels, SetupScratch& scratch, const float* const* vertexOut,
-                    const uint32_t* indices, size_t first, size_t count, const SetupTarget& target,
-                    std::vector<TriSetup>& out);
+// lanes, setup.inl) where the kernels have it.
+void setupTriangles(const Kernels& kernels, const float* const* vertexOut, const uint32_t* indices,
+                    size_t first, size_t count, const SetupTarget& target, TriList& out);
 
 } // namespace gz

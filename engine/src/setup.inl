@@ -1,7 +1,7 @@
 // setup.inl — the fast path of triangle setup in AVX2 double lanes (included by kernels_avx2.cpp).
 //
-// Consumes: a SetupJob (kernels.h). Produces: per triangle a SetupStatus and, for a triangle that
-// needs no clipping, its record without varyings and state (setup.cpp adds those). Four
+// Consumes: a SetupJob (kernels.h). Produces: the records of the triangles from job.first on, in
+// order, up to the first triangle that needs clipping (setup.cpp clips it and calls again). Four
 // triangles at a time, with the operations of setup.cpp's scalar emitter in the same order, in
 // IEEE double lanes: the records have the same bits. Where the scalar code computes in int64
 // (snapped coordinates, edge constants, area, bounds), the lanes compute in double on integers
@@ -54,10 +54,11 @@ struct Basis {
 
 } // namespace setup4
 
-inline void setupKernel(const SetupJob& job) {
+inline SetupDone setupKernel(const SetupJob& job) {
     using namespace setup4;
     const double halfW = 0.5 * job.width, halfH = 0.5 * job.height;
     const D gx = splat(job.guardX), gy = splat(job.guardY), zero = splat(0.0);
+    size_t written = 0;
     for (size_t g = 0; g < job.count; g += 4) {
         const size_t lanes = job.count - g < 4 ? job.count - g : 4;
         // Clip positions of corner k, component c (x, y, z, w), lane j; a short group repeats
@@ -82,6 +83,8 @@ inline void setupKernel(const SetupJob& job) {
                               sub(mul(gx, w), x), add(mul(gy, w), y), sub(mul(gy, w), y)};
             for (const D d : in6) inside = both(inside, ge(d, zero));
         }
+        // The group's first triangle needs clipping: back to the caller before any more work.
+        if (!(bits(inside) & 1u)) return {g, written};
 
         // TriangleEmitter::emit: project and snap.
         D keep = inside;
@@ -165,17 +168,9 @@ inline void setupKernel(const SetupJob& job) {
             for (int c = 0; c < 3; ++c) _mm_store_ps(pl[k][c], _mm256_cvtpd_ps(plane[k][c]));
         const unsigned kept = bits(keep), clip = ~bits(inside), swapped = bits(swap);
         for (size_t j = 0; j < lanes; ++j) {
-            const size_t at = g + j;
-            if (clip & (1u << j)) {
-                job.status[at] = kSetupClip;
-                continue;
-            }
-            if (!(kept & (1u << j))) {
-                job.status[at] = kSetupCulled;
-                continue;
-            }
-            job.status[at] = uint8_t(kSetupRecord | (swapped & (1u << j) ? kSetupSwapped : 0));
-            TriSetup& t = job.records[at];
+            if (clip & (1u << j)) return {g + j, written};
+            if (!(kept & (1u << j))) continue;
+            TriSetup& t = job.out[written++];
             for (int e = 0; e < 3; ++e) {
                 t.a[e] = ia[e][j];
                 t.b[e] = ib[e][j];
@@ -186,6 +181,24 @@ inline void setupKernel(const SetupJob& job) {
             t.refX = ref[0][j], t.refY = ref[1][j];
             Plane* planes[4] = {&t.depth, &t.rw, &t.q1, &t.q2};
             for (int k = 0; k < 4; ++k) *planes[k] = Plane{pl[k][0][j], pl[k][1][j], pl[k][2][j]};
+            // The varyings in float, as setup.cpp's writeVaryings (the same bits as in double).
+            const size_t tri = job.first + g + j;
+            size_t v[3];
+            for (int k = 0; k < 3; ++k) v[k] = job.indices ? job.indices[3 * tri + k] : 3 * tri + k;
+            if (swapped & (1u << j)) {
+                const size_t v1 = v[1];
+                v[1] = v[2];
+                v[2] = v1;
+            }
+            for (int k = 0; k < kVaryings; ++k) {
+                const float* plane = job.varyings[k];
+                const float c0 = plane[v[0]];
+                t.v0[k] = c0;
+                t.d1[k] = plane[v[1]] - c0;
+                t.d2[k] = plane[v[2]] - c0;
+            }
+            t.state = job.state;
         }
     }
+    return {job.count, written};
 }
