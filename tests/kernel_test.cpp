@@ -350,13 +350,13 @@ TEST(RasterKernel, EveryStampMaskWritesExactlyItsLanes) {
 // Setup in lanes (setup.inl, where an ISA has it) against setup.cpp's scalar code: the same
 // records, bit for bit, and the same order, over triangles of every kind the fast path sorts
 // out: inside, clipped by the near and far planes and the guard band, wholly outside, w <= 0,
-// zero area, both windings, sub-pixel and frame-sized, snapped coordinates on rounding ties,
-// NaN corners; indexed and not, at every offset and group remainder.
+// w = inf, subnormal w, zero area, both windings, sub-pixel and frame-sized, snapped coordinates
+// on rounding ties, NaN corners; indexed and not, at every offset and group remainder, for
+// frames of several sizes.
 TEST(SetupKernel, LanesGiveTheScalarRecords) {
     std::mt19937 rng(11);
     std::uniform_real_distribution<float> u(-1.f, 1.f), c(0.f, 1.f);
-    std::uniform_int_distribution<int> kind(0, 9), tie(-16384, 16384);
-    const int W = 1920, H = 1080;
+    std::uniform_int_distribution<int> kind(0, 11), tie(-(1 << 19), 1 << 19);
     const size_t triangles = 6000, n = 3 * triangles;
     std::vector<std::vector<float>> planes(kVertexOut, std::vector<float>(n));
     for (size_t t = 0; t < triangles; ++t) {
@@ -366,18 +366,25 @@ TEST(SetupKernel, LanesGiveTheScalarRecords) {
         for (int v = 0; v < 3; ++v) {
             const size_t at = 3 * t + size_t(v);
             float w = 0.5f + 2 * c(rng);
-            if (k == 2 && v == 0) w = -w;  // behind the eye
-            if (k == 3 && v == 1) w = 0.f; // on the eye plane
+            if (k == 2 && v == 0) w = -w;                    // behind the eye
+            if (k == 3 && v == 1) w = 0.f;                   // on the eye plane
+            if (k == 8 && v == 2) w = INFINITY;              // at infinity
+            if (k == 9 && v == 0) w = 1e-40f, cx = cy = 0.f; // subnormal w
             float x = (cx + spread * u(rng)) * w, y = (cy + spread * u(rng)) * w;
             float z = (k == 4 ? 1.5f * u(rng) : 0.9f * u(rng)) * w; // near and far planes
-            if (k == 5) { // on a 1/16384 NDC grid, w = 1: snapped x on half-integer ties
+            if (k == 5) { // w = 1 on NDC grids of 2^-19 and 2^-18: snapped x and y on ties for
+                          // frames of 2048 x 1024 (and y for 1080 rows)
                 w = 1.f;
-                x = float(tie(rng)) / 16384.f, y = float(tie(rng)) / 16384.f, z = 0.f;
+                x = float(tie(rng)) / float(1 << 19), y = float(tie(rng)) / float(1 << 18);
+                z = 0.f;
             }
             if (k == 6 && v == 2)
                 x = planes[kOutCx][at - 1], y = planes[kOutCy][at - 1],
                 w = planes[kOutCw][at - 1]; // a repeated corner: zero area
-            if (k == 7 && v == 1) x = std::numeric_limits<float>::quiet_NaN();
+            if (k == 7) {                   // a NaN coordinate
+                float* coords[4] = {&x, &y, &z, &w};
+                if (v == 1) *coords[t % 4] = std::numeric_limits<float>::quiet_NaN();
+            }
             planes[kOutCx][at] = x, planes[kOutCy][at] = y, planes[kOutCz][at] = z;
             planes[kOutCw][at] = w;
             for (int q = 0; q < kVaryings; ++q) planes[kOutVaryings + q][at] = 2 * c(rng) - 0.5f;
@@ -387,7 +394,6 @@ TEST(SetupKernel, LanesGiveTheScalarRecords) {
     for (size_t i = 0; i < n; ++i) indices[i] = uint32_t((i * 7919) % n); // a permutation
     const float* ptrs[kVertexOut];
     for (int p = 0; p < kVertexOut; ++p) ptrs[p] = planes[p].data();
-    const SetupTarget target{W, H, 5};
     const auto same = [](const TriList& a, const TriList& b) {
         if (a.size() != b.size()) return false;
         constexpr size_t bytes = offsetof(TriSetup, state) + sizeof(uint32_t); // not the padding
@@ -395,27 +401,71 @@ TEST(SetupKernel, LanesGiveTheScalarRecords) {
             if (std::memcmp(&a[i], &b[i], bytes) != 0) return false;
         return true;
     };
-    bool laneKernel = false;
-    for (const IsaKernels& isa : isaLevels())
-        for (const Kernels* k : {isa.wide, isa.scalar}) {
-            laneKernel = laneKernel || k->setup != nullptr;
-            for (const uint32_t* idx : {static_cast<const uint32_t*>(nullptr),
-                                        static_cast<const uint32_t*>(indices.data())})
-                for (const auto& [first, count] :
-                     {std::pair<size_t, size_t>{0, triangles}, {1, 5}, {3, 2}, {5, 7}, {17, 1}}) {
-                    TriList want, got;
-                    setupTriangles(ptrs, idx, first, count, target, want);
-                    setupTriangles(*k, ptrs, idx, first, count, target, got);
-                    EXPECT_TRUE(same(want, got)) << isa.name << " indexed=" << (idx != nullptr)
-                                                 << " first=" << first << " count=" << count;
-                    if (count == triangles) {
-                        EXPECT_GT(want.size(), triangles / 2); // most are set up ...
-                        EXPECT_LT(want.size(), triangles);     // ... some are not
+    const Kernels* lanes = simd::cpuHasAvx2Fma() ? &avx2::wideKernels() : nullptr;
+    if (lanes) {
+        ASSERT_NE(lanes->setup, nullptr) << "the AVX2 kernels set up in lanes";
+    }
+    for (const SetupTarget& target : {SetupTarget{1920, 1080, 5}, SetupTarget{2048, 1024, 5},
+                                      SetupTarget{61, 58, 5}, SetupTarget{8192, 8192, 5}})
+        for (const IsaKernels& isa : isaLevels())
+            for (const Kernels* k : {isa.wide, isa.scalar})
+                for (const uint32_t* idx : {static_cast<const uint32_t*>(nullptr),
+                                            static_cast<const uint32_t*>(indices.data())})
+                    for (const auto& [first, count] : {std::pair<size_t, size_t>{0, triangles},
+                                                       {1, 5},
+                                                       {3, 2},
+                                                       {5, 7},
+                                                       {17, 1}}) {
+                        TriList want, got;
+                        setupTriangles(ptrs, idx, first, count, target, want);
+                        setupTriangles(*k, ptrs, idx, first, count, target, got);
+                        EXPECT_TRUE(same(want, got))
+                            << isa.name << " " << target.width << "x" << target.height
+                            << " indexed=" << (idx != nullptr) << " first=" << first
+                            << " count=" << count;
+                        if (count == triangles && target.width == 1920) {
+                            EXPECT_GT(want.size(), triangles / 2); // most are set up ...
+                            EXPECT_LT(want.size(), triangles);     // ... some are not
+                        }
                     }
-                }
+    // The lanes really set up the triangles that need no clipping: the kernel alone, on the
+    // triangles the scalar code keeps without clipping, writes all of them.
+    if (lanes) {
+        std::vector<uint32_t> inside;
+        for (size_t t = 0; t < triangles; ++t) {
+            bool in = true;
+            for (int v = 0; v < 3; ++v) {
+                const size_t at = 3 * t + size_t(v);
+                const float x = planes[kOutCx][at], y = planes[kOutCy][at];
+                const float z = planes[kOutCz][at], w = planes[kOutCw][at];
+                in = in && w > 0.f && std::abs(x) <= w && std::abs(y) <= w && std::abs(z) <= w &&
+                     std::isfinite(w);
+            }
+            if (in)
+                for (int v = 0; v < 3; ++v) inside.push_back(uint32_t(3 * t + size_t(v)));
         }
-    if (simd::cpuHasAvx2Fma()) {
-        EXPECT_TRUE(laneKernel) << "no ISA level set up in lanes: nothing was compared";
+        const size_t count = inside.size() / 3;
+        ASSERT_GT(count, triangles / 10);
+        TriList want;
+        setupTriangles(ptrs, inside.data(), 0, count, {1920, 1080, 5}, want);
+        TriList got(count);
+        SetupJob job{{ptrs[kOutCx], ptrs[kOutCy], ptrs[kOutCz], ptrs[kOutCw]},
+                     {},
+                     inside.data(),
+                     0,
+                     count,
+                     1920,
+                     1080,
+                     1.0 + 2.0 * limits::kGuardBandPixels / 1920,
+                     1.0 + 2.0 * limits::kGuardBandPixels / 1080,
+                     5,
+                     got.data()};
+        for (int q = 0; q < kVaryings; ++q) job.varyings[q] = ptrs[kOutVaryings + q];
+        const SetupDone done = lanes->setup(job);
+        EXPECT_EQ(done.triangles, count) << "the kernel left triangles inside the frustum";
+        ASSERT_EQ(done.records, want.size());
+        got.resize(done.records);
+        EXPECT_TRUE(same(want, got));
     }
 }
 

@@ -38,6 +38,7 @@ Frame& Frame::operator=(const Frame& other) {
 }
 
 Frame& Frame::operator=(Frame&& other) noexcept {
+    if (this == &other) return *this;
     width_ = std::exchange(other.width_, 0);
     height_ = std::exchange(other.height_, 0);
     tilesX_ = std::exchange(other.tilesX_, 0);

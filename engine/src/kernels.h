@@ -1,7 +1,9 @@
 // kernels.h — the data the kernels consume and produce, and the table that picks them.
 //
 // The kernels (shade.inl, vertex.inl, raster.inl) are templates over a lane type; every
-// kernels_<isa>.cpp instantiates them at two widths (Wide and Scalar) for one ISA level. The
+// kernels_<isa>.cpp instantiates them at two widths (Wide and Scalar) for one ISA level. Setup's
+// fast path (setup.inl) is AVX2 only, the twin of setup.cpp's scalar code rather than of a
+// 1-lane instantiation. The
 // structs here are plain data with raw pointers only: they are shared by both ISA builds, so
 // they carry no inline code that could be merged between them (ShadeParams' one constructor
 // with code is defined in dispatch.cpp, outside the ISA builds).
@@ -118,8 +120,8 @@ struct SetupJob {
     uint32_t state;                   // for the records
     TriSetup* out;                    // room for `count` records
 };
-// Triangles done from `first` on (up to the first that needs clipping, which is left to the
-// caller), and the records written for them (culled ones have none).
+// Triangles done from `first` on (up to the first that has a corner outside a clip plane, which
+// is left to the caller's clipper), and the records written for them (culled ones have none).
 struct SetupDone {
     size_t triangles, records;
 };

@@ -16,18 +16,18 @@ namespace gz::GZ_ISA {
 #include "setup.inl"
 #endif
 
-template <class L> const Kernels& kernelTable(SetupDone (*setup)(const SetupJob&)) {
-    static const Kernels table{&vertexKernel<L>, &renderTileKernel<L>, &shadeKernel<L>, setup};
+template <class L, SetupDone (*Setup)(const SetupJob&)> const Kernels& kernelTable() {
+    static const Kernels table{&vertexKernel<L>, &renderTileKernel<L>, &shadeKernel<L>, Setup};
     return table;
 }
 
 // Setup in lanes under AVX2 for the wide kernels; the scalar twin (and the baseline) use
 // setup.cpp's scalar code, which computes the same bits.
 #if GZ_ISA_FMA
-const Kernels& wideKernels() { return kernelTable<Wide>(&setupKernel); }
+const Kernels& wideKernels() { return kernelTable<Wide, &setupKernel>(); }
 #else
-const Kernels& wideKernels() { return kernelTable<Wide>(nullptr); }
+const Kernels& wideKernels() { return kernelTable<Wide, nullptr>(); }
 #endif
-const Kernels& scalarKernels() { return kernelTable<Scalar>(nullptr); }
+const Kernels& scalarKernels() { return kernelTable<Scalar, nullptr>(); }
 
 } // namespace gz::GZ_ISA

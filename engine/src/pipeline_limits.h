@@ -37,7 +37,7 @@ static_assert((int64_t(1) << 22) * 2 * (kTileSize - 1) < (int64_t(1) << 30));
 static_assert((kMaxFrameSize + int64_t(kGuardBandPixels)) * kSubPixel <= (int64_t(3) << 20));
 static_assert(int64_t(kGuardBandPixels) * kSubPixel <= (int64_t(1) << 20));
 
-// Triangles pending before the frame is rendered on its own: bounds the setup memory (32 MiB of
+// Triangles pending before the frame is rendered on its own: bounds the setup memory (31 MiB of
 // 248-byte records; rendered parts are kept for reuse up to twice that, frame.cpp). Each rendering
 // of the pending triangles is a pass over the tiles with a barrier at its end; 2^17 against 2^16
 // made a 500k-triangle frame 4% faster on two threads, 2% on one.

@@ -254,13 +254,16 @@ void setupTriangles(const Kernels& kernels, const float* const* vertexOut, const
                  target.state,
                  nullptr};
     for (int k = 0; k < kVaryings; ++k) job.varyings[k] = vertexOut[kOutVaryings + k];
+    // The kernel writes straight into the list (growing it writes nothing), a chunk at a time so
+    // that the list's capacity stays near the records it keeps when many triangles are culled.
+    // It stops before a triangle with a corner outside a clip plane, which the scalar code here
+    // clips or culls.
+    constexpr size_t kChunk = 256;
     for (size_t t = first, end = first + count; t < end;) {
-        // The kernel writes straight into the list (growing it writes nothing); it stops
-        // before a triangle that needs clipping, which the scalar code here sets up.
-        const size_t base = out.size();
-        out.resize(base + (end - t));
+        const size_t base = out.size(), chunk = std::min(kChunk, end - t);
+        out.resize(base + chunk);
         job.first = t;
-        job.count = end - t;
+        job.count = chunk;
         job.out = out.data() + base;
         const SetupDone done = kernels.setup(job);
         out.resize(base + done.records);

@@ -1,7 +1,8 @@
 // setup.inl — the fast path of triangle setup in AVX2 double lanes (included by kernels_avx2.cpp).
 //
 // Consumes: a SetupJob (kernels.h). Produces: the records of the triangles from job.first on, in
-// order, up to the first triangle that needs clipping (setup.cpp clips it and calls again). Four
+// order, up to the first triangle with a corner outside a clip plane (setup.cpp clips or culls
+// it and calls again). Four
 // triangles at a time, with the operations of setup.cpp's scalar emitter in the same order, in
 // IEEE double lanes: the records have the same bits. Where the scalar code computes in int64
 // (snapped coordinates, edge constants, area, bounds), the lanes compute in double on integers
@@ -83,7 +84,7 @@ inline SetupDone setupKernel(const SetupJob& job) {
                               sub(mul(gx, w), x), add(mul(gy, w), y), sub(mul(gy, w), y)};
             for (const D d : in6) inside = both(inside, ge(d, zero));
         }
-        // The group's first triangle needs clipping: back to the caller before any more work.
+        // The group's first triangle is the clipper's: back to the caller before any more work.
         if (!(bits(inside) & 1u)) return {g, written};
 
         // TriangleEmitter::emit: project and snap.
