@@ -54,16 +54,9 @@ template <class L, bool Perspective> void lightQueued(FragmentQueue<L>& q) {
     for (int i = 0; i < q.fragments; i += L::size) {
         const auto field = [&](int k) { return L::load(q.v[k] + i); };
         F r = field(kR), g = field(kG), bl = field(kB);
-        F nx = field(kNx), ny = field(kNy), nz = field(kNz);
-        normalize3<L>(nx, ny, nz);
-        F vx(0.f), vy(0.f), vz(1.f);
-        if constexpr (Perspective) {
-            vx = F(0.f) - field(kEx);
-            vy = F(0.f) - field(kEy);
-            vz = F(0.f) - field(kEz);
-            normalize3<L>(vx, vy, vz);
-        }
-        lightPhong<L, Perspective>(sp, nx, ny, nz, vx, vy, vz, r, g, bl);
+        F ex(0.f), ey(0.f), ez(0.f); // queued only under perspective
+        if constexpr (Perspective) ex = field(kEx), ey = field(kEy), ez = field(kEz);
+        shadeFragment<L, Perspective>(sp, field(kNx), field(kNy), field(kNz), ex, ey, ez, r, g, bl);
         L::store(q.v[kR] + i, r);
         L::store(q.v[kG] + i, g);
         L::store(q.v[kB] + i, bl);
@@ -194,11 +187,12 @@ uint64_t drawTriangle(const TriSetup& t, const DrawStateK& ds, const TileJob& ti
                 auto varying = [&](int k) {
                     return L::madd(b2, F(t.d2[k]), L::madd(b1, F(t.d1[k]), F(t.v0[k])));
                 };
-                written += uint64_t(L::count(mask));
+                const unsigned bits = L::bits(mask);
+                const int covered = __builtin_popcount(bits);
+                written += uint64_t(covered);
                 if constexpr (Mode == FragMode::Phong) {
                     using Q = FragmentQueue<L>;
                     if (queue.fragments + W > Q::kCapacity) lightQueued<L, Perspective>(queue);
-                    const unsigned bits = L::bits(mask);
                     const auto pack = L::compressing(bits);
                     const auto put = [&](int k) {
                         L::storeu(queue.v[k] + queue.fragments, L::permute(varying(k), pack));
@@ -210,7 +204,7 @@ uint64_t drawTriangle(const TriSetup& t, const DrawStateK& ds, const TileJob& ti
                     queue.lane[queue.steps] = uint8_t(lane);
                     queue.bits[queue.steps] = uint8_t(bits);
                     ++queue.steps;
-                    queue.fragments += __builtin_popcount(bits);
+                    queue.fragments += covered;
                     continue;
                 }
                 L::store(st.r + lane, L::select(mask, varying(kR), L::load(st.r + lane)));

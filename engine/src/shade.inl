@@ -163,23 +163,46 @@ inline void lightPhong(const ShadeParams& sp, typename L::F nx, typename L::F ny
     b = outB;
 }
 
+// The unit direction to the eye from the eye-space position (ex, ey, ez): -normalize(E) under
+// perspective, (0, 0, 1) otherwise (an orthographic view looks down -z everywhere).
+template <class L, bool Perspective>
+inline void viewDirection(typename L::F ex, typename L::F ey, typename L::F ez, typename L::F& vx,
+                          typename L::F& vy, typename L::F& vz) {
+    using F = typename L::F;
+    vx = F(0.f), vy = F(0.f), vz = F(1.f);
+    if constexpr (Perspective) {
+        vx = F(0.f) - ex;
+        vy = F(0.f) - ey;
+        vz = F(0.f) - ez;
+        normalize3<L>(vx, vy, vz);
+    }
+}
+
+// Per-fragment lighting from an interpolated normal (any length, or zero) and the eye-space
+// position (read only under perspective): the Phong fragment stage and the embedding API.
+template <class L, bool Perspective>
+inline void shadeFragment(const ShadeParams& sp, typename L::F nx, typename L::F ny,
+                          typename L::F nz, typename L::F ex, typename L::F ey, typename L::F ez,
+                          typename L::F& r, typename L::F& g, typename L::F& b) {
+    using F = typename L::F;
+    normalize3<L>(nx, ny, nz);
+    F vx, vy, vz;
+    viewDirection<L, Perspective>(ex, ey, ez, vx, vy, vz);
+    lightPhong<L, Perspective>(sp, nx, ny, nz, vx, vy, vz, r, g, b);
+}
+
 // The embedding API: shade job.count fragments; whole vectors first, then the remaining
 // fragments with the scalar twin (bit-identical, so the split does not show).
 template <class L, bool Perspective>
 inline void shadeSpan(const ShadeJob& j, size_t begin, size_t end) {
     using F = typename L::F;
     for (size_t i = begin; i < end; i += L::size) {
-        F nx = L::loadu(j.nx + i), ny = L::loadu(j.ny + i), nz = L::loadu(j.nz + i);
-        normalize3<L>(nx, ny, nz);
-        F vx(0.f), vy(0.f), vz(1.f);
-        if constexpr (Perspective) {
-            vx = F(0.f) - L::loadu(j.px + i);
-            vy = F(0.f) - L::loadu(j.py + i);
-            vz = F(0.f) - L::loadu(j.pz + i);
-            normalize3<L>(vx, vy, vz);
-        }
+        F ex(0.f), ey(0.f), ez(0.f);
+        if constexpr (Perspective)
+            ex = L::loadu(j.px + i), ey = L::loadu(j.py + i), ez = L::loadu(j.pz + i);
         F r = L::loadu(j.r + i), g = L::loadu(j.g + i), b = L::loadu(j.b + i);
-        lightPhong<L, Perspective>(j.params, nx, ny, nz, vx, vy, vz, r, g, b);
+        shadeFragment<L, Perspective>(j.params, L::loadu(j.nx + i), L::loadu(j.ny + i),
+                                      L::loadu(j.nz + i), ex, ey, ez, r, g, b);
         L::storeu(j.outR + i, r);
         L::storeu(j.outG + i, g);
         L::storeu(j.outB + i, b);

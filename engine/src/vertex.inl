@@ -41,13 +41,8 @@ template <class L, bool Light, bool Perspective> void vertexLoop(const VertexJob
 
         F r = L::loadu(j.in[kInR] + i), g = L::loadu(j.in[kInG] + i), b = L::loadu(j.in[kInB] + i);
         if constexpr (Light) {
-            F vx(0.f), vy(0.f), vz(1.f);
-            if constexpr (Perspective) {
-                vx = F(0.f) - ex;
-                vy = F(0.f) - ey;
-                vz = F(0.f) - ez;
-                normalize3<L>(vx, vy, vz);
-            }
+            F vx, vy, vz;
+            viewDirection<L, Perspective>(ex, ey, ez, vx, vy, vz);
             lightPhong<L, Perspective>(*j.gouraud, nx, ny, nz, vx, vy, vz, r, g, b);
         }
         float* const* out = j.out + kOutVaryings;
