@@ -103,7 +103,7 @@ std::vector<ShadeCase> shadeCases() {
     cases.push_back({{}, 0.2f, 0.7f, 0.9f, 10.f}); // no lights: ambient only
     cases.push_back({{light(0, 1, 0, 4, 4, 4, 1, 1)}, 1.f, 1.f, 1.f, 2.f}); // terms clamp at 1
     // A light with a negative color component: the terms need the lower clamp too
-    // (ShadeParams::nonNegativeLights is false).
+    // (ShadeParams::termClamp is Both).
     cases.push_back(
         {{light(0, 1, 0, 1, -0.5f, 0.2f, 0.7f, 0.5f), light(1, 0.5f, 1, 0.3f, 0.3f, 1, 0.7f, 0.5f)},
          0.1f,

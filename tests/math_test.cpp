@@ -88,9 +88,17 @@ TEST(KernelMath, ShadeParamsDerivedOnce) {
     LightK negative = positive;
     negative.ksG = -0.1f;
     const LightK both[2] = {positive, negative};
-    EXPECT_TRUE(ShadeParams(both, 1, 0.1f, 3.f).nonNegativeLights);
-    EXPECT_FALSE(ShadeParams(both, 2, 0.1f, 3.f).nonNegativeLights);
-    EXPECT_TRUE(ShadeParams(nullptr, 0, 0.1f, 3.f).nonNegativeLights);
+    LightK bright = positive, edge = positive, nan = positive;
+    bright.kdB = 1.f;
+    edge.ksR = kUnclampedTermMax;
+    nan.kdG = NAN;
+    const LightK unclamped[2] = {positive, edge};
+    EXPECT_EQ(ShadeParams(both, 1, 0.1f, 3.f).termClamp, TermClamp::None);
+    EXPECT_EQ(ShadeParams(unclamped, 2, 0.1f, 3.f).termClamp, TermClamp::None);
+    EXPECT_EQ(ShadeParams(&bright, 1, 0.1f, 3.f).termClamp, TermClamp::Upper);
+    EXPECT_EQ(ShadeParams(both, 2, 0.1f, 3.f).termClamp, TermClamp::Both);
+    EXPECT_EQ(ShadeParams(&nan, 1, 0.1f, 3.f).termClamp, TermClamp::Both);
+    EXPECT_EQ(ShadeParams(nullptr, 0, 0.1f, 3.f).termClamp, TermClamp::None);
     EXPECT_EQ(ShadeParams(both, 1, 0.1f, 0.f).specularCut, INFINITY); // x^0 = 0^0 = 1
     for (const float s : {0.5f, 1.f, 12.f, 128.f})
         EXPECT_EQ(ShadeParams(both, 1, 0.1f, s).specularCut, float(std::exp2(-25.0 / s))) << s;
@@ -121,6 +129,51 @@ TEST(KernelMath, SpecularDropsOnlyNegligibleTerms) {
             EXPECT_GT(dropped, 0) << "s = " << s << ": the cut never acted";
         }
     }
+}
+
+// TermClamp::None drops the clamps of the lit terms when every kD*I and kS*I is at most
+// kUnclampedTermMax, on the grounds that then no term reaches 1. Tested where the terms are
+// largest: N.L = 1 for the diffuse term, R.V = 1 for the specular one, with N = L and V = R
+// (and neighbours of both) as unnormalized vectors of every magnitude passed through
+// normalize3, as the fragment stage does; one light, kA = 0, so the red output is the one term.
+TEST(KernelMath, UnclampedTermsStayBelowOne) {
+    std::mt19937 rng(11);
+    std::uniform_real_distribution<float> u(-1.f, 1.f), jitter(-1e-4f, 1e-4f);
+    std::uniform_real_distribution<float> exponent(-18.f, 18.f);
+    const float k = kUnclampedTermMax;
+    float largest[2] = {0, 0};
+    for (int i = 0; i < 200000; ++i) {
+        float lx = u(rng), ly = u(rng), lz = u(rng);
+        normalize3<Scalar>(lx, ly, lz);
+        if (!(lz * lz + ly * ly + lx * lx > 0.5f)) continue;
+        // N along L, scaled by 10^e and jittered: normalize3 sees every magnitude.
+        const float scale = std::pow(10.f, exponent(rng));
+        float nx = (lx + jitter(rng)) * scale, ny = (ly + jitter(rng)) * scale,
+              nz = (lz + jitter(rng)) * scale;
+        normalize3<Scalar>(nx, ny, nz);
+        // V = R = 2(N.L)N - L, jittered and normalized.
+        const float ndl = nz * lz + (ny * ly + nx * lx);
+        float vx = 2 * ndl * nx - lx + jitter(rng), vy = 2 * ndl * ny - ly + jitter(rng),
+              vz = 2 * ndl * nz - lz + jitter(rng);
+        normalize3<Scalar>(vx, vy, vz);
+        for (const float s : {0.f, 1.f, 3.f, 128.f}) {
+            for (int term = 0; term < 2; ++term) {
+                const LightK light{lx, ly, lz, term == 0 ? k : 0.f, 0, 0, term == 1 ? k : 0.f,
+                                   0,  0};
+                const ShadeParams sp(&light, 1, 0.f, s);
+                ASSERT_EQ(sp.termClamp, TermClamp::None);
+                float r = 1, g = 1, b = 1;
+                lightPhong<Scalar, true>(sp, nx, ny, nz, vx, vy, vz, r, g, b);
+                ASSERT_LT(r, 1.f) << "term " << term << ", s = " << s << ", N = (" << nx << ", "
+                                  << ny << ", " << nz << ")";
+                largest[term] = std::max(largest[term], r);
+            }
+        }
+    }
+    // The sweep reached the terms' largest values, so the test above was a test.
+    EXPECT_GT(largest[0], k * (1 - 1e-6f));
+    EXPECT_GT(largest[1], k * (1 - 1e-6f));
+    std::printf("largest diffuse term %.9g, specular %.9g (k = %.9g)\n", largest[0], largest[1], k);
 }
 
 // The lane permutations the fragment queue packs and unpacks with (simd/lanes.h): for every mask

@@ -12,12 +12,15 @@ namespace gz {
 ShadeParams::ShadeParams(const LightK* lights_, int lightCount_, float kA_, float s_)
     : lights(lights_), lightCount(lightCount_), kA(kA_), s(s_) {
     specularCut = s > 0.f ? float(std::exp2(-25.0 / double(s))) : INFINITY;
-    nonNegativeLights = true;
+    bool nonNegative = true, belowOne = true;
     for (int i = 0; i < lightCount; ++i) {
         const LightK& l = lights[i];
-        for (const float k : {l.kdR, l.kdG, l.kdB, l.ksR, l.ksG, l.ksB})
-            nonNegativeLights = nonNegativeLights && k >= 0.f;
+        for (const float k : {l.kdR, l.kdG, l.kdB, l.ksR, l.ksG, l.ksB}) {
+            nonNegative = nonNegative && k >= 0.f;
+            belowOne = belowOne && k <= kUnclampedTermMax;
+        }
     }
+    termClamp = !nonNegative ? TermClamp::Both : belowOne ? TermClamp::None : TermClamp::Upper;
 }
 
 Isa resolveIsa(Isa requested) {

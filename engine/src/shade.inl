@@ -98,6 +98,28 @@ inline typename L::F powNonNegative(typename L::F x, typename L::F s, typename L
     return L::select(x > F(0.f), exp2NonPositive<L>(lg * s), powOfZero);
 }
 
+// out += clamp(t * (kR, kG, kB)) for a non-negative term t (diffuse or specular), the clamp to
+// [0, 1] reduced to what ShadeParams::termClamp says can act.
+template <class L>
+inline void addTerms(TermClamp clamp, typename L::F t, float kR, float kG, float kB,
+                     typename L::F& outR, typename L::F& outG, typename L::F& outB) {
+    using F = typename L::F;
+    if (clamp == TermClamp::None) {
+        outR = L::madd(t, F(kR), outR);
+        outG = L::madd(t, F(kG), outG);
+        outB = L::madd(t, F(kB), outB);
+    } else if (clamp == TermClamp::Upper) {
+        const F one(1.f);
+        outR = outR + L::min(t * F(kR), one);
+        outG = outG + L::min(t * F(kG), one);
+        outB = outB + L::min(t * F(kB), one);
+    } else {
+        outR = outR + clamp01<L>(t * F(kR));
+        outG = outG + clamp01<L>(t * F(kG));
+        outB = outB + clamp01<L>(t * F(kB));
+    }
+}
+
 // The lighting equation (gz/gz.h): rgb in is the base color c, rgb out the lit color.
 // Perspective selects V = (vx, vy, vz); otherwise V = (0, 0, 1) and R.V = R.z.
 template <class L, bool Perspective>
@@ -107,6 +129,7 @@ inline void lightPhong(const ShadeParams& sp, typename L::F nx, typename L::F ny
     using F = typename L::F;
     const F kA(sp.kA), s(sp.s), powOfZero(sp.s == 0.f ? 1.f : 0.f), zero(0.f);
     const F cut(sp.specularCut);
+    const bool specularEverywhere = sp.s == 0.f; // x^0 = 1: a lit lane's term is kS I
     // kA*c + 0: the sum starts at +0 rather than -0, so a light that adds +0 to every lane can
     // be skipped without changing a bit (below).
     F outR = L::madd(r, kA, zero), outG = L::madd(g, kA, zero), outB = L::madd(b, kA, zero);
@@ -119,7 +142,6 @@ inline void lightPhong(const ShadeParams& sp, typename L::F nx, typename L::F ny
         // per fragment, with the same result.
         const auto lit = ndl > zero;
         if (!L::any(lit)) continue;
-        F diffuse = L::max(ndl, zero);
         // R = 2(N.L)N - L
         F twoNdl = ndl + ndl;
         F rz = L::madd(twoNdl, nz, F(-l.lz));
@@ -131,32 +153,21 @@ inline void lightPhong(const ShadeParams& sp, typename L::F nx, typename L::F ny
         } else {
             rdv = rz;
         }
-        // No highlight on the side facing away from the light. x^s is evaluated only where it
-        // is not negligible (x >= specularCut, see ShadeParams), and only if some lane needs it:
-        // the lanes hold nearby pixels, so away from highlights no lane does.
+        // Diffuse: max(N.L, 0) kD I.
+        const F diffuse = L::max(ndl, zero);
+        addTerms<L>(sp.termClamp, diffuse, l.kdR, l.kdG, l.kdB, outR, outG, outB);
+        // Specular: no highlight on the side facing away from the light, and x^s evaluated only
+        // where it is not negligible (x >= specularCut, see ShadeParams). For s > 0 the term is
+        // then exactly +0 wherever no pow is needed, and adding +0 changes no bit (the sums are
+        // never -0: they start at +0), so without any such lane the term is skipped: the lanes
+        // hold nearby pixels, and away from highlights no lane needs it.
         const F x = L::max(rdv, zero);
         const auto needPow = lit & (x >= cut);
+        if (!specularEverywhere && !L::any(needPow)) continue;
         F specular = L::select(lit, powOfZero, zero);
         if (L::any(needPow))
             specular = L::select(needPow, powNonNegative<L>(x, s, powOfZero), specular);
-        // Both terms are products of non-negative lanes and the light's kD*I, kS*I: when those
-        // are >= 0 (every real light), only the upper clamp can act.
-        if (sp.nonNegativeLights) {
-            const F one(1.f);
-            outR = outR + L::min(diffuse * F(l.kdR), one);
-            outG = outG + L::min(diffuse * F(l.kdG), one);
-            outB = outB + L::min(diffuse * F(l.kdB), one);
-            outR = outR + L::min(specular * F(l.ksR), one);
-            outG = outG + L::min(specular * F(l.ksG), one);
-            outB = outB + L::min(specular * F(l.ksB), one);
-        } else {
-            outR = outR + clamp01<L>(diffuse * F(l.kdR));
-            outG = outG + clamp01<L>(diffuse * F(l.kdG));
-            outB = outB + clamp01<L>(diffuse * F(l.kdB));
-            outR = outR + clamp01<L>(specular * F(l.ksR));
-            outG = outG + clamp01<L>(specular * F(l.ksG));
-            outB = outB + clamp01<L>(specular * F(l.ksB));
-        }
+        addTerms<L>(sp.termClamp, specular, l.ksR, l.ksG, l.ksB, outR, outG, outB);
     }
     r = outR;
     g = outG;
