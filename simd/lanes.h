@@ -119,7 +119,7 @@ struct Wide {
 
     // Lanes whose int is >= 0, as a float mask.
     static M nonNegative(I i) {
-        auto b = i >= I(0);
+        auto b = i > I(-1); // one compare (>= is two)
 #if GZ_ISA_FMA
         return M(_mm256_castsi256_ps(b));
 #else

@@ -20,10 +20,16 @@ inline constexpr int kSpanColumns = 3;
 inline constexpr int64_t minI(int64_t a, int64_t b) { return a < b ? a : b; }
 inline constexpr int64_t maxI(int64_t a, int64_t b) { return a > b ? a : b; }
 
-template <class L>
-inline typename L::F evalPlane(const Plane& p, typename L::F fx, typename L::F fy) {
+// A plane's value (a0 + dy*fy) + dx*fx, in two parts: the row's a0 + dy*fy once per stamp row,
+// then + dx*fx per stamp.
+template <class L> inline typename L::F planeRow(const Plane& p, typename L::F fy) {
     using F = typename L::F;
-    return L::madd(F(p.dy), fy, L::madd(F(p.dx), fx, F(p.a0)));
+    return L::madd(F(p.dy), fy, F(p.a0));
+}
+template <class L>
+inline typename L::F planeAt(const Plane& p, typename L::F row, typename L::F fx) {
+    using F = typename L::F;
+    return L::madd(F(p.dx), fx, row);
 }
 
 // Phong fragments between raster and lighting. Fused into one loop, the raster's edge, plane
@@ -130,7 +136,9 @@ uint64_t drawTriangle(const TriSetup& t, const DrawStateK& ds, const TileJob& ti
             laneOffset[e][step] = I(a[e]) * L::loadI(&kStampLaneX[step * W]) +
                                   I(b[e]) * L::loadI(&kStampLaneY[step * W]);
 
-    const F refX(t.refX), refY(t.refY);
+    I stride[kRasterEdges]; // an edge's change from one stamp column to the next
+    for (int e = 0; e < kRasterEdges; ++e) stride[e] = I(a[e] * limits::kStampW);
+    const F refX(t.refX), refY(t.refY), stampWidth(float(limits::kStampW));
     uint64_t written = 0;
     const int lastColumn = (x1 - x0) / limits::kStampW;
     for (int sy = y0; sy <= y1; sy += limits::kStampH) {
@@ -154,25 +162,37 @@ uint64_t drawTriangle(const TriSetup& t, const DrawStateK& ds, const TileJob& ti
             }
             if (first > last) continue;
         }
-        int32_t value[kRasterEdges];
-        for (int e = 0; e < kRasterEdges; ++e)
-            value[e] = rowValue[e] + a[e] * (first * limits::kStampW);
+        // Per step, at the row's first stamp: the edges in lanes, the lanes' pixel columns
+        // (exact integers in floats, so stepping them by the stamp width is exact too), and the
+        // planes' row parts.
+        const int firstX = x0 + first * limits::kStampW;
+        I edgeAt[kRasterEdges][steps];
+        F columnAt[steps], depthRow[steps], rwRow[steps], q1Row[steps], q2Row[steps];
+        for (int step = 0; step < steps; ++step) {
+            const int lane = step * W;
+            for (int e = 0; e < kRasterEdges; ++e)
+                edgeAt[e][step] =
+                    I(rowValue[e] + a[e] * (first * limits::kStampW)) + laneOffset[e][step];
+            columnAt[step] = F(float(firstX)) + L::load(&kStampLaneXf[lane]);
+            const F fy = (F(float(sy)) + L::load(&kStampLaneYf[lane])) - refY;
+            depthRow[step] = planeRow<L>(t.depth, fy);
+            rwRow[step] = planeRow<L>(t.rw, fy);
+            q1Row[step] = planeRow<L>(t.q1, fy);
+            q2Row[step] = planeRow<L>(t.q2, fy);
+        }
         StampData* row =
             tile.stamps + ((sy - tile.y0) / limits::kStampH) * limits::kStampsPerTileRow;
-        for (int sx = x0 + first * limits::kStampW; sx <= x0 + last * limits::kStampW;
-             sx += limits::kStampW) {
+        for (int sx = firstX; sx <= x0 + last * limits::kStampW; sx += limits::kStampW) {
             StampData& st = row[(sx - tile.x0) / limits::kStampW];
             for (int step = 0; step < steps; ++step) {
                 const int lane = step * W;
-                I edge = I(value[0]) + laneOffset[0][step];
-                for (int e = 1; e < kRasterEdges; ++e)
-                    edge = edge | (I(value[e]) + laneOffset[e][step]);
+                I edge = edgeAt[0][step];
+                for (int e = 1; e < kRasterEdges; ++e) edge = edge | edgeAt[e][step];
                 auto mask = L::nonNegative(edge);
                 if (!L::any(mask)) continue;
 
-                F fx = (F(float(sx)) + L::load(&kStampLaneXf[lane])) - refX;
-                F fy = (F(float(sy)) + L::load(&kStampLaneYf[lane])) - refY;
-                F depth = evalPlane<L>(t.depth, fx, fy);
+                const F fx = columnAt[step] - refX;
+                F depth = planeAt<L>(t.depth, depthRow[step], fx);
                 if constexpr (DepthTest) {
                     F old = L::load(st.d + lane);
                     mask = mask & (depth > old);
@@ -181,9 +201,9 @@ uint64_t drawTriangle(const TriSetup& t, const DrawStateK& ds, const TileJob& ti
                 }
 
                 // Perspective-correct barycentrics: lambda_i/w_i and 1/w are affine on screen.
-                F invW = reciprocal<L>(evalPlane<L>(t.rw, fx, fy));
-                F b1 = evalPlane<L>(t.q1, fx, fy) * invW;
-                F b2 = evalPlane<L>(t.q2, fx, fy) * invW;
+                F invW = reciprocal<L>(planeAt<L>(t.rw, rwRow[step], fx));
+                F b1 = planeAt<L>(t.q1, q1Row[step], fx) * invW;
+                F b2 = planeAt<L>(t.q2, q2Row[step], fx) * invW;
                 auto varying = [&](int k) {
                     return L::madd(b2, F(t.d2[k]), L::madd(b1, F(t.d1[k]), F(t.v0[k])));
                 };
@@ -212,7 +232,11 @@ uint64_t drawTriangle(const TriSetup& t, const DrawStateK& ds, const TileJob& ti
                 L::store(st.b + lane, L::select(mask, varying(kB), L::load(st.b + lane)));
                 L::store(st.a + lane, L::select(mask, varying(kA), L::load(st.a + lane)));
             }
-            for (int e = 0; e < kRasterEdges; ++e) value[e] += a[e] * limits::kStampW;
+            for (int step = 0; step < steps; ++step) {
+                for (int e = 0; e < kRasterEdges; ++e)
+                    edgeAt[e][step] = edgeAt[e][step] + stride[e];
+                columnAt[step] = columnAt[step] + stampWidth;
+            }
         }
     }
     return written;
