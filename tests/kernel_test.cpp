@@ -93,7 +93,7 @@ std::vector<ShadeCase> shadeCases() {
                       kD * cb, kS * cr, kS * cg, kS * cb};
     };
     std::vector<ShadeCase> cases;
-    for (float s : {0.f, 1.f, 3.f, 128.f}) {
+    for (float s : {0.f, 1.f, 3.f, 7.5f, 128.f, 128.5f}) { // whole s: multiplies; else exp2
         ShadeCase c{{}, 0.1f, 0.3f, 0.6f, s};
         c.lights.push_back(light(0, 1, 0, 1, 0.1f, 0.1f, c.kD, c.kS));
         c.lights.push_back(light(0, 0, -1, 0.1f, 0.1f, 1, c.kD, c.kS)); // behind: toward -z
@@ -149,8 +149,9 @@ TEST(ShadeKernel, WideEqualsScalarBitForBit) {
 }
 
 // Both widths against the double-precision reference. The kernel's pow is exp2(s log2 x) with
-// polynomials good to ~1e-7 relative, so the error bound grows with s: 1e-6 * (1 + s) absolute
-// per term, and there are up to 2 terms per light.
+// polynomials good to ~1e-7 relative, or repeated squaring for whole s ((s-1) 2^-24 relative),
+// so the error bound grows with s: 1e-6 * (1 + s) absolute per term, and there are up to 2
+// terms per light.
 TEST(ShadeKernel, MatchesReference) {
     const Fragments f = makeFragments(2, 2000);
     for (const IsaKernels& isa : isaLevels())

@@ -82,6 +82,28 @@ TEST(KernelMath, PowWithinItsBound) {
     EXPECT_EQ(powNonNegative<Scalar>(1.f, 12.f, 0.f), 1.f);
 }
 
+// x^n by repeated squaring, for the whole exponents ShadeParams::integerPower takes: relative
+// error below (n - 1) 2^-24 and never above 1, from the specular cut 2^(-25/n) up to 1.
+TEST(KernelMath, IntegerPowerWithinItsBound) {
+    for (const uint32_t n : {1u, 2u, 3u, 5u, 12u, 64u, 127u, 128u, 1000u, 65535u, 65536u}) {
+        const float cut = float(std::exp2(-25.0 / double(n)));
+        const double bound = double(n - 1) * 0x1p-24 * (1 + 1e-3);
+        double worst = 0;
+        for (const float x : sweep(cut, 1.f, n > 1000 ? 3 : 257)) {
+            const double want = std::pow(double(x), double(n));
+            const float got = powInteger<Scalar>(x, n);
+            ASSERT_LE(got, 1.f) << "x = " << x << ", n = " << n;
+            ASSERT_LE(std::abs(double(got) - want), bound * want) << "x = " << x << ", n = " << n;
+            if (n > 1) worst = std::max(worst, std::abs(double(got) - want) / want / bound);
+        }
+        EXPECT_EQ(powInteger<Scalar>(1.f, n), 1.f);
+        if (n == 1) {
+            EXPECT_EQ(powInteger<Scalar>(0.3f, n), 0.3f);
+        }
+        std::printf("x^%u: worst error %.2f of the bound\n", n, worst);
+    }
+}
+
 // What ShadeParams derives once per draw.
 TEST(KernelMath, ShadeParamsDerivedOnce) {
     const LightK positive{0, 1, 0, 0.3f, 0.3f, 0.3f, 0.6f, 0, 0.6f};
@@ -100,6 +122,10 @@ TEST(KernelMath, ShadeParamsDerivedOnce) {
     EXPECT_EQ(ShadeParams(&nan, 1, 0.1f, 3.f).termClamp, TermClamp::Both);
     EXPECT_EQ(ShadeParams(nullptr, 0, 0.1f, 3.f).termClamp, TermClamp::None);
     EXPECT_EQ(ShadeParams(both, 1, 0.1f, 0.f).specularCut, INFINITY); // x^0 = 0^0 = 1
+    for (const float s : {0.f, 0.5f, 2.5f, 12.25f, 65537.f, 1e9f, INFINITY, NAN})
+        EXPECT_EQ(ShadeParams(both, 1, 0.1f, s).integerPower, 0u) << s;
+    for (const uint32_t n : {1u, 3u, 12u, 128u, 65536u})
+        EXPECT_EQ(ShadeParams(both, 1, 0.1f, float(n)).integerPower, n);
     for (const float s : {0.5f, 1.f, 12.f, 128.f})
         EXPECT_EQ(ShadeParams(both, 1, 0.1f, s).specularCut, float(std::exp2(-25.0 / s))) << s;
 }
@@ -108,7 +134,7 @@ TEST(KernelMath, ShadeParamsDerivedOnce) {
 // straight ahead, N = (0,0,1) as given (lightPhong does not normalize), orthographic: N.L = L.z
 // and R.V = R.z = L.z exactly, so the red output is min(kS I x^s, 1) with x = L.z.
 TEST(KernelMath, SpecularDropsOnlyNegligibleTerms) {
-    for (const float s : {0.f, 1.f, 3.f, 12.f, 128.f}) {
+    for (const float s : {0.f, 1.f, 2.5f, 3.f, 12.f, 12.5f, 128.f}) {
         int dropped = 0;
         for (const float x : sweep(1e-6f, 1.f, 8191)) {
             const LightK light{0, std::sqrt(1 - x * x), x, 0, 0, 0, 1, 1, 1};

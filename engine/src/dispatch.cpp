@@ -12,6 +12,7 @@ namespace gz {
 ShadeParams::ShadeParams(const LightK* lights_, int lightCount_, float kA_, float s_)
     : lights(lights_), lightCount(lightCount_), kA(kA_), s(s_) {
     specularCut = s > 0.f ? float(std::exp2(-25.0 / double(s))) : INFINITY;
+    if (s >= 1.f && s <= float(kMaxIntegerPower) && s == std::floor(s)) integerPower = uint32_t(s);
     bool nonNegative = true, belowOne = true;
     for (int i = 0; i < lightCount; ++i) {
         const LightK& l = lights[i];

@@ -39,8 +39,8 @@ inline constexpr float kUnclampedTermMax = 1.f - 0x1p-14f;
 // clamps cannot act and each term is one multiply-add into the sum).
 enum class TermClamp : uint8_t { None, Upper, Both };
 
-// A draw's lights and material as the lighting code uses them. The last two members are derived
-// from the others by the constructor, once per draw instead of once per fragment.
+// A draw's lights and material as the lighting code uses them. The last three members are
+// derived from the others by the constructor, once per draw instead of once per fragment.
 struct ShadeParams {
     ShadeParams() = default;
     ShadeParams(const LightK* lights, int lightCount, float kA, float s); // dispatch.cpp
@@ -53,7 +53,12 @@ struct ShadeParams {
     float specularCut = 0;
     // Which clamps of the lit terms clamp(kD*I*diffuse) and clamp(kS*I*specular) can act.
     TermClamp termClamp = TermClamp::Both;
+    // s when it is a whole number in [1, kMaxIntegerPower], else 0: then x^s is computed by
+    // repeated squaring (a few multiplies instead of exp2 and log2, and more exact).
+    uint32_t integerPower = 0;
 };
+
+inline constexpr uint32_t kMaxIntegerPower = 1u << 16;
 
 // The vertex stage: consumes object-space SoA attributes, produces clip positions and varyings.
 enum VertexIn : int { kInX, kInY, kInZ, kInNx, kInNy, kInNz, kInR, kInG, kInB, kInA, kVertexIn };

@@ -98,6 +98,21 @@ inline typename L::F powNonNegative(typename L::F x, typename L::F s, typename L
     return L::select(x > F(0.f), exp2NonPositive<L>(lg * s), powOfZero);
 }
 
+// x^n for 0 <= x <= 1 and a whole n >= 1, by repeated squaring: at most 2 log2(n) multiplies.
+// Every product of values <= 1 is <= 1, so the result is too. Each multiply adds a rounding of
+// at most 2^-24 relative, weighted by its operands' powers: the relative error is below
+// (n - 1) 2^-24, within powNonNegative's bound at every n (its ln2 * 2e-7 s term alone is larger).
+// Above 2^-25 (the specular cut) no product underflows, since every partial power is >= x^n.
+template <class L> inline typename L::F powInteger(typename L::F x, uint32_t n) {
+    for (; (n & 1u) == 0; n >>= 1) x = x * x;
+    typename L::F result = x; // x^(the lowest set bit of n)
+    for (n >>= 1; n != 0; n >>= 1) {
+        x = x * x;
+        if (n & 1u) result = result * x;
+    }
+    return result;
+}
+
 // out += clamp(t * (kR, kG, kB)) for a non-negative term t (diffuse or specular), the clamp to
 // [0, 1] reduced to what ShadeParams::termClamp says can act.
 template <class L>
@@ -165,8 +180,12 @@ inline void lightPhong(const ShadeParams& sp, typename L::F nx, typename L::F ny
         const auto needPow = lit & (x >= cut);
         if (!specularEverywhere && !L::any(needPow)) continue;
         F specular = L::select(lit, powOfZero, zero);
-        if (L::any(needPow))
-            specular = L::select(needPow, powNonNegative<L>(x, s, powOfZero), specular);
+        if (L::any(needPow)) {
+            // R.V can pass 1 by rounding; the squarings would carry that into the power.
+            const F power = sp.integerPower != 0 ? powInteger<L>(L::min(x, F(1.f)), sp.integerPower)
+                                                 : powNonNegative<L>(x, s, powOfZero);
+            specular = L::select(needPow, power, specular);
+        }
         addTerms<L>(sp.termClamp, specular, l.ksR, l.ksG, l.ksB, outR, outG, outB);
     }
     r = outR;
