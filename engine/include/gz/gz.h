@@ -14,8 +14,9 @@
 //   the eye: (0,0,1) under orthographic projection, -normalize(P_eye) under perspective. RGB is
 //   lit; alpha is interpolated and carried. GZ_GOURAUD lights vertices and interpolates the
 //   unclamped results; GZ_PHONG interpolates normals and lights each fragment. x^s is computed
-//   as 2^(s log2 x) with polynomials (relative error below 3e-7 + 1.4e-7 s + 1.7e-7 |s log2 x|),
-//   and values of it below 2^-25 count as 0.
+//   by repeated squaring when s is a whole number up to 65536 (relative error below
+//   (s - 1) 2^-24), else as 2^(s log2 x) with polynomials (relative error below
+//   3e-7 + 1.4e-7 s + 1.7e-7 |s log2 x|); values of it below 2^-25 count as 0.
 // - Raster: pixel (x, y) is sampled at its center (x+0.5, y+0.5) with y down from the top row;
 //   vertices snap to 1/256 pixel; the top-left fill rule makes triangles that share an edge cover
 //   each pixel exactly once. Interpolation is perspective-correct; depth is linear in screen
