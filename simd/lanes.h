@@ -8,9 +8,10 @@
 //   Scalar  1 lane: float, int32_t, bool.
 // Both expose the same names with the same semantics, operation for operation, so a kernel
 // template instantiated with either computes bit-identical results per lane. In particular
-// madd(a, b, c) is one fused multiply-add at both widths when GZ_ISA_FMA, and a rounded multiply
-// then add at both widths otherwise (the build passes -ffp-contract=off so the compiler never
-// fuses on its own); min/max follow the SSE rule (the second operand when unordered).
+// madd(a, b, c) (and nmadd, msub) is one fused multiply-add at both widths when GZ_ISA_FMA, and
+// a rounded multiply then add at both widths otherwise (the build passes -ffp-contract=off so
+// the compiler never fuses on its own); min/max follow the SSE rule (the second operand when
+// unordered).
 //
 // Everything lives in a per-ISA namespace so that inline code built with -mavx2 never meets its
 // baseline twin at link time.
@@ -87,6 +88,14 @@ struct Wide {
         return xsimd::fnma(a, b, c);
 #else
         return c - a * b;
+#endif
+    }
+    // a*b - c: the same bits as madd(a, b, -c).
+    static F msub(F a, F b, F c) {
+#if GZ_ISA_FMA
+        return xsimd::fms(a, b, c);
+#else
+        return a * b - c;
 #endif
     }
     static F min(F a, F b) { return xsimd::min(a, b); }
@@ -197,6 +206,13 @@ struct Scalar {
         return std::fma(-a, b, c);
 #else
         return c - a * b;
+#endif
+    }
+    static F msub(F a, F b, F c) {
+#if GZ_ISA_FMA
+        return std::fma(a, b, -c);
+#else
+        return a * b - c;
 #endif
     }
     static F min(F a, F b) { return a < b ? a : b; } // minss: b when unordered

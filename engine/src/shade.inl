@@ -159,11 +159,11 @@ inline void lightPhong(const ShadeParams& sp, typename L::F nx, typename L::F ny
         if (!L::any(lit)) continue;
         // R = 2(N.L)N - L
         F twoNdl = ndl + ndl;
-        F rz = L::madd(twoNdl, nz, F(-l.lz));
+        F rz = L::msub(twoNdl, nz, F(l.lz));
         F rdv;
         if constexpr (Perspective) {
-            F rx = L::madd(twoNdl, nx, F(-l.lx));
-            F ry = L::madd(twoNdl, ny, F(-l.ly));
+            F rx = L::msub(twoNdl, nx, F(l.lx));
+            F ry = L::msub(twoNdl, ny, F(l.ly));
             rdv = dot3<L>(rx, ry, rz, vx, vy, vz);
         } else {
             rdv = rz;
