@@ -240,12 +240,25 @@ struct TileRun {
     uint64_t written;
 };
 
+constexpr float kClearRgba[4] = {0.125f, 0.25f, 0.375f, 0.5f}, kClearDepth = -3.f;
+
+// `lazy`: the LazyPlane bits the kernel fills with kClearRgba and kClearDepth first.
 TileRun runTile(const Kernels& k, const TriList& tris, const DrawStateK& ds,
-                const std::vector<StampData>& initial, int frameW, int frameH) {
+                const std::vector<StampData>& initial, int frameW, int frameH, uint8_t lazy = 0) {
     TileRun run{initial, 0};
     std::vector<const TriSetup*> order(tris.size());
     for (size_t i = 0; i < order.size(); ++i) order[i] = &tris[i];
-    TileJob job{run.stamps.data(), 0, 0, frameW, frameH, order.data(), order.size(), &ds};
+    TileJob job{run.stamps.data(),
+                0,
+                0,
+                frameW,
+                frameH,
+                order.data(),
+                order.size(),
+                &ds,
+                lazy,
+                {kClearRgba[0], kClearRgba[1], kClearRgba[2], kClearRgba[3]},
+                kClearDepth};
     simd::FlushDenormals ftz;
     run.written = k.renderTile(job);
     return run;
@@ -306,6 +319,44 @@ TEST(RasterKernel, WideEqualsScalarOnRandomTriangles) {
                 << isa.name << " mode=" << int(ds.mode) << " depth=" << ds.depthTest
                 << " persp=" << ds.perspective;
         }
+}
+
+// A tile's lazy planes (TileJob::lazy): stale memory (NaN) in them renders exactly as the
+// same memory filled with the clear values beforehand, and the other planes are kept.
+TEST(RasterKernel, LazyPlanesRenderAsClearedOnes) {
+    LightK light{0.6f, 0, 0.8f, 0.3f, 0.3f, 0.3f, 0.6f, 0.6f, 0.6f};
+    const ShadeParams sp{&light, 1, 0.1f, 12.f};
+    const int W = 61, H = 58;
+    const TriList tris = randomTriangles(9, 16, W, H); // leaves pixels uncovered
+    for (const uint8_t lazy :
+         {uint8_t(kLazyColor), uint8_t(kLazyDepth), uint8_t(kLazyColor | kLazyDepth), uint8_t(0)}) {
+        std::vector<StampData> stale(limits::kStampsPerTile), filled;
+        for (StampData& s : stale)
+            for (int k = 0; k < 8; ++k) {
+                s.d[k] = (lazy & kLazyDepth) ? NAN : -2.f + 0.01f * float(k);
+                const float c = (lazy & kLazyColor) ? NAN : 0.75f;
+                s.r[k] = s.g[k] = s.b[k] = s.a[k] = c;
+            }
+        filled = stale;
+        for (StampData& f : filled)
+            for (int k = 0; k < 8; ++k) {
+                if (lazy & kLazyDepth) f.d[k] = kClearDepth;
+                if (lazy & kLazyColor)
+                    f.r[k] = kClearRgba[0], f.g[k] = kClearRgba[1], f.b[k] = kClearRgba[2],
+                    f.a[k] = kClearRgba[3];
+            }
+        for (const IsaKernels& isa : isaLevels())
+            for (const DrawStateK& ds : drawStates(sp)) {
+                const TileRun wide = runTile(*isa.wide, tris, ds, stale, W, H, lazy);
+                const TileRun scalar = runTile(*isa.scalar, tris, ds, stale, W, H, lazy);
+                const TileRun eager = runTile(*isa.wide, tris, ds, filled, W, H);
+                EXPECT_GT(wide.written, 100u);
+                ASSERT_TRUE(sameStamps(wide.stamps, eager.stamps))
+                    << isa.name << " lazy " << int(lazy) << " mode " << int(ds.mode);
+                ASSERT_TRUE(sameStamps(scalar.stamps, eager.stamps))
+                    << isa.name << " lazy " << int(lazy) << " mode " << int(ds.mode);
+            }
+    }
 }
 
 // Every one of the 256 lane masks of a stamp, made by the depth test: a triangle covering the

@@ -153,26 +153,30 @@ uint64_t Frame::render(const Kernels& kernels, tbb::task_arena& arena) {
     std::atomic<uint64_t> written{0};
     if (pending_ != 0) {
         arena.execute([&] {
-            tbb::parallel_for(tbb::blocked_range<size_t>(0, bins_.size(), 1),
-                              [&](const tbb::blocked_range<size_t>& range) {
-                                  simd::FlushDenormals ftz;
-                                  uint64_t local = 0;
-                                  for (size_t tile = range.begin(); tile != range.end(); ++tile) {
-                                      const auto& tris = bins_[tile];
-                                      if (tris.empty()) continue;
-                                      materialize(tile);
-                                      TileJob job{stamps_.data() + tile * kStampsPerTile,
-                                                  int(tile % tilesX_) * kTileSize,
-                                                  int(tile / tilesX_) * kTileSize,
-                                                  width_,
-                                                  height_,
-                                                  tris.data(),
-                                                  tris.size(),
-                                                  states_.data()};
-                                      local += kernels.renderTile(job);
-                                  }
-                                  written += local;
-                              });
+            tbb::parallel_for(
+                tbb::blocked_range<size_t>(0, bins_.size(), 1),
+                [&](const tbb::blocked_range<size_t>& range) {
+                    simd::FlushDenormals ftz;
+                    uint64_t local = 0;
+                    for (size_t tile = range.begin(); tile != range.end(); ++tile) {
+                        const auto& tris = bins_[tile];
+                        if (tris.empty()) continue;
+                        TileJob job{stamps_.data() + tile * kStampsPerTile,
+                                    int(tile % tilesX_) * kTileSize,
+                                    int(tile / tilesX_) * kTileSize,
+                                    width_,
+                                    height_,
+                                    tris.data(),
+                                    tris.size(),
+                                    states_.data(),
+                                    lazy_[tile],
+                                    {clearRgba_[0], clearRgba_[1], clearRgba_[2], clearRgba_[3]},
+                                    clearDepth_};
+                        local += kernels.renderTile(job);
+                        lazy_[tile] = 0;
+                    }
+                    written += local;
+                });
         });
     }
     releasePending();
@@ -184,22 +188,6 @@ void Frame::clear(bool color, bool depth, const float rgba[4], float depthValue)
     if (color) std::copy(rgba, rgba + 4, clearRgba_);
     if (depth) clearDepth_ = depthValue;
     for (uint8_t& l : lazy_) l |= planes;
-}
-
-void Frame::materialize(size_t tile) {
-    if (!lazy_[tile]) return;
-    const bool color = lazy(tile, kLazyColor), depth = lazy(tile, kLazyDepth);
-    StampData* first = stamps_.data() + tile * kStampsPerTile;
-    for (StampData* s = first; s != first + kStampsPerTile; ++s) {
-        if (depth) std::fill(std::begin(s->d), std::end(s->d), clearDepth_);
-        if (color) {
-            std::fill(std::begin(s->r), std::end(s->r), clearRgba_[0]);
-            std::fill(std::begin(s->g), std::end(s->g), clearRgba_[1]);
-            std::fill(std::begin(s->b), std::end(s->b), clearRgba_[2]);
-            std::fill(std::begin(s->a), std::end(s->a), clearRgba_[3]);
-        }
-    }
-    lazy_[tile] = 0;
 }
 
 // The stamp holding pixel (x, y), the pixel's lane in it (simd/lanes.h kStampLaneX/Y) and the

@@ -59,17 +59,15 @@ class Frame {
     uint64_t render(const Kernels& kernels, tbb::task_arena& arena);
 
     // Fills the chosen planes (call after render()). Lazily: a tile's planes hold the clear
-    // values without being written until a triangle lands in the tile (the fill then runs in
-    // the parallel render pass, right before the tile's triangles); tiles no triangle touches
-    // are never written, and resolve reads the clear values for them.
+    // values without being written until a triangle lands in the tile (the tile kernel then
+    // fills them, in the parallel render pass, right before the tile's triangles); tiles no
+    // triangle touches are never written, and resolve reads the clear values for them.
     void clear(bool color, bool depth, const float rgba[4], float depthValue);
     Image resolve() const;
     std::vector<float> resolveDepth() const;
 
   private:
-    enum LazyPlane : uint8_t { kLazyColor = 1, kLazyDepth = 2 };
-    void materialize(size_t tile); // writes the tile's lazy planes
-    void releasePending();         // drops the pending triangles, their bins and states
+    void releasePending(); // drops the pending triangles, their bins and states
     bool lazy(size_t tile, LazyPlane plane) const { return (lazy_[tile] & plane) != 0; }
     const StampData& stampAt(int x, int y, int& lane, size_t& tile) const;
 

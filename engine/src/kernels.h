@@ -106,6 +106,9 @@ struct alignas(32) StampData {
         a[limits::kStampSize];
 };
 
+// Planes of a tile that logically hold the frame's clear values but have not been written.
+enum LazyPlane : uint8_t { kLazyColor = 1, kLazyDepth = 2 };
+
 struct TileJob {
     StampData* stamps; // kStampsPerTile, row-major by stamp
     int x0, y0;        // the tile's top-left pixel
@@ -113,6 +116,8 @@ struct TileJob {
     const TriSetup* const* tris; // the tile's triangles in submission order
     size_t count;
     const DrawStateK* states;
+    uint8_t lazy;                   // LazyPlane bits: the kernel fills these planes first
+    float clearRgba[4], clearDepth; // with these values
 };
 
 // The embedding API's job (gz/shade.h): shade `count` fragments held in SoA arrays.

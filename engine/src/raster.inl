@@ -252,6 +252,24 @@ uint64_t drawTriangleMode(const TriSetup& t, const DrawStateK& ds, const TileJob
     return drawTriangle<L, DepthTest, FragMode::Phong, false>(t, ds, tile, queue);
 }
 
+// Writes the clear values into the tile's lazy planes, in whole vectors.
+template <class L> void fillLazyPlanes(const TileJob& tile) {
+    using F = typename L::F;
+    const F d(tile.clearDepth), r(tile.clearRgba[0]), g(tile.clearRgba[1]), b(tile.clearRgba[2]),
+        a(tile.clearRgba[3]);
+    const bool depth = tile.lazy & kLazyDepth, color = tile.lazy & kLazyColor;
+    for (StampData* st = tile.stamps; st != tile.stamps + limits::kStampsPerTile; ++st)
+        for (int lane = 0; lane < limits::kStampSize; lane += L::size) {
+            if (depth) L::store(st->d + lane, d);
+            if (color) {
+                L::store(st->r + lane, r);
+                L::store(st->g + lane, g);
+                L::store(st->b + lane, b);
+                L::store(st->a + lane, a);
+            }
+        }
+}
+
 template <class L> uint64_t renderTileKernel(const TileJob& tile) {
     // A tile's triangles are a sparse, ascending subset of the frame's: each one's record
     // (several cache lines) would be a miss to memory where small triangles are many, so the
@@ -263,6 +281,7 @@ template <class L> uint64_t renderTileKernel(const TileJob& tile) {
         for (size_t at = 0; at < sizeof(TriSetup) + 63; at += 64) __builtin_prefetch(p + at);
     };
     for (size_t i = 0; i < kAhead && i < tile.count; ++i) prefetch(i);
+    if (tile.lazy) fillLazyPlanes<L>(tile);
     FragmentQueue<L> queue;
     uint64_t written = 0;
     for (size_t i = 0; i < tile.count; ++i) {
