@@ -204,8 +204,9 @@ uint64_t drawTriangle(const TriSetup& t, const DrawStateK& ds, const TileJob& ti
                 F invW = reciprocal<L>(planeAt<L>(t.rw, rwRow[step], fx));
                 F b1 = planeAt<L>(t.q1, q1Row[step], fx) * invW;
                 F b2 = planeAt<L>(t.q2, q2Row[step], fx) * invW;
-                auto varying = [&](int k) {
-                    return L::madd(b2, F(t.d2[k]), L::madd(b1, F(t.d1[k]), F(t.v0[k])));
+                // Per lane: packing the lanes first and interpolating after gives the same bits.
+                auto varying = [&](int k, F w1, F w2) {
+                    return L::madd(w2, F(t.d2[k]), L::madd(w1, F(t.d1[k]), F(t.v0[k])));
                 };
                 const unsigned bits = L::bits(mask);
                 const int covered = __builtin_popcount(bits);
@@ -213,9 +214,11 @@ uint64_t drawTriangle(const TriSetup& t, const DrawStateK& ds, const TileJob& ti
                 if constexpr (Mode == FragMode::Phong) {
                     using Q = FragmentQueue<L>;
                     if (queue.fragments + W > Q::kCapacity) lightQueued<L, Perspective>(queue);
+                    // The barycentrics packed (two permutes, not one per varying).
                     const auto pack = L::compressing(bits);
+                    const F p1 = L::permute(b1, pack), p2 = L::permute(b2, pack);
                     const auto put = [&](int k) {
-                        L::storeu(queue.v[k] + queue.fragments, L::permute(varying(k), pack));
+                        L::storeu(queue.v[k] + queue.fragments, varying(k, p1, p2));
                     };
                     for (int k : {kR, kG, kB, kA, kNx, kNy, kNz}) put(k);
                     if constexpr (Perspective)
@@ -227,10 +230,10 @@ uint64_t drawTriangle(const TriSetup& t, const DrawStateK& ds, const TileJob& ti
                     queue.fragments += covered;
                     continue;
                 }
-                L::store(st.r + lane, L::select(mask, varying(kR), L::load(st.r + lane)));
-                L::store(st.g + lane, L::select(mask, varying(kG), L::load(st.g + lane)));
-                L::store(st.b + lane, L::select(mask, varying(kB), L::load(st.b + lane)));
-                L::store(st.a + lane, L::select(mask, varying(kA), L::load(st.a + lane)));
+                L::store(st.r + lane, L::select(mask, varying(kR, b1, b2), L::load(st.r + lane)));
+                L::store(st.g + lane, L::select(mask, varying(kG, b1, b2), L::load(st.g + lane)));
+                L::store(st.b + lane, L::select(mask, varying(kB, b1, b2), L::load(st.b + lane)));
+                L::store(st.a + lane, L::select(mask, varying(kA, b1, b2), L::load(st.a + lane)));
             }
             for (int step = 0; step < steps; ++step) {
                 for (int e = 0; e < kRasterEdges; ++e)
