@@ -1,5 +1,7 @@
-# Micro-benchmarks: the shading kernel, the vertex stage, setup + raster by triangle size.
-add_executable(gz_bench shade_bench.cpp pipeline_bench.cpp load_bench.cpp)
+# Micro-benchmarks: the shading kernel, the vertex stage, setup + raster by triangle size; and
+# whole frames of the scenes below, without image I/O (frame_bench.cpp).
+add_executable(gz_bench shade_bench.cpp pipeline_bench.cpp load_bench.cpp frame_bench.cpp)
+target_compile_definitions(gz_bench PRIVATE GZ_BENCH_SCENES="${CMAKE_CURRENT_BINARY_DIR}/scenes")
 target_include_directories(gz_bench PRIVATE ${PROJECT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/engine/src)
 target_link_libraries(gz_bench PRIVATE gz_engine gz_options benchmark::benchmark
     benchmark::benchmark_main)
@@ -23,4 +25,5 @@ foreach(tris 8000 500000)
     list(APPEND _scene_outputs ${_scenes}/sphere_${tris}.tris)
 endforeach()
 add_custom_target(gz_bench_scenes ALL DEPENDS ${_scene_outputs})
+add_dependencies(gz_bench gz_bench_scenes)
 add_subdirectory(llvmpipe)

@@ -22,7 +22,8 @@ out="$build/bench/results"
 mkdir -p "$out"
 echo "micro-benchmarks..." >&2
 "$build/bin/gz_bench" --benchmark_min_time=0.5 --benchmark_repetitions=5 \
-    --benchmark_report_aggregates_only=true --benchmark_format=json >"$out/micro.json"
+    --benchmark_report_aggregates_only=true --benchmark_filter='-frame/' \
+    --benchmark_format=json >"$out/micro.json"
 
 # In rounds, so a slow spell of the machine lands on one round (report.py takes the median).
 rounds=${ROUNDS:-3}
