@@ -302,23 +302,36 @@ TEST(RasterKernel, WideEqualsScalarOnRandomTriangles) {
     LightK lights[2] = {{0, 1, 0, 0.3f, 0.03f, 0.03f, 0.6f, 0.06f, 0.06f},
                         {0.6f, 0, 0.8f, 0.03f, 0.3f, 0.03f, 0.06f, 0.6f, 0.06f}};
     const ShadeParams sp{lights, 2, 0.1f, 12.f};
-    // A 61x58 frame inside one tile: stamps straddle its right and bottom borders.
-    const int W = 61, H = 58;
-    const TriList tris = randomTriangles(4, 300, W, H);
-    ASSERT_GT(tris.size(), 200u);
-    std::vector<StampData> initial(limits::kStampsPerTile);
-    for (StampData& s : initial)
-        for (int k = 0; k < 8; ++k) s.d[k] = -1.f, s.r[k] = s.g[k] = s.b[k] = s.a[k] = 0.25f;
-    for (const IsaKernels& isa : isaLevels())
-        for (const DrawStateK& ds : drawStates(sp)) {
-            TileRun wide = runTile(*isa.wide, tris, ds, initial, W, H);
-            TileRun scalar = runTile(*isa.scalar, tris, ds, initial, W, H);
-            EXPECT_GT(wide.written, 1000u);
-            EXPECT_EQ(wide.written, scalar.written) << isa.name;
-            EXPECT_TRUE(sameStamps(wide.stamps, scalar.stamps))
-                << isa.name << " mode=" << int(ds.mode) << " depth=" << ds.depthTest
-                << " persp=" << ds.perspective;
-        }
+    // A 61x58 frame inside one tile, where stamps straddle its right and bottom borders (the
+    // kernel steps the border half-planes too), and a 64x64 one, where none does.
+    for (const auto [W, H] : {std::pair{61, 58}, std::pair{64, 64}}) {
+        const TriList tris = randomTriangles(4, 300, W, H);
+        ASSERT_GT(tris.size(), 200u);
+        std::vector<StampData> initial(limits::kStampsPerTile);
+        for (StampData& s : initial)
+            for (int k = 0; k < 8; ++k) s.d[k] = -1.f, s.r[k] = s.g[k] = s.b[k] = s.a[k] = 0.25f;
+        for (const IsaKernels& isa : isaLevels())
+            for (const DrawStateK& ds : drawStates(sp)) {
+                TileRun wide = runTile(*isa.wide, tris, ds, initial, W, H);
+                TileRun scalar = runTile(*isa.scalar, tris, ds, initial, W, H);
+                EXPECT_GT(wide.written, 1000u);
+                EXPECT_EQ(wide.written, scalar.written) << isa.name;
+                EXPECT_TRUE(sameStamps(wide.stamps, scalar.stamps))
+                    << isa.name << " " << W << "x" << H << " mode=" << int(ds.mode)
+                    << " depth=" << ds.depthTest << " persp=" << ds.perspective;
+                // Pixels past the frame's borders keep what they held.
+                for (int y = 0; y < limits::kTileSize; ++y)
+                    for (int x = 0; x < limits::kTileSize; ++x) {
+                        if (x < W && y < H) continue;
+                        const StampData& st =
+                            wide.stamps[size_t(y / limits::kStampH) * limits::kStampsPerTileRow +
+                                        x / limits::kStampW];
+                        const int lane = (x % 4 / 2) * 4 + (y % 2) * 2 + x % 2;
+                        ASSERT_EQ(st.r[lane], 0.25f) << isa.name << " pixel " << x << "," << y;
+                        ASSERT_EQ(st.d[lane], -1.f) << isa.name << " pixel " << x << "," << y;
+                    }
+            }
+    }
 }
 
 // A tile's lazy planes (TileJob::lazy): stale memory (NaN) in them renders exactly as the

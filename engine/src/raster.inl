@@ -8,8 +8,10 @@
 // step's covered lanes then wait, packed, in a FragmentQueue, which normalizes and lights them
 // on full vectors and stores them back in submission order.
 
-// Five half-planes per triangle and tile: the three edges and the frame's right and bottom
-// borders (stamps at the border reach past it). Each: value = a*px + b*py + c, covered if >= 0.
+// Up to five half-planes per triangle and tile: the three edges and the frame's right and bottom
+// borders, which matter only where stamps reach past the frame (its width is not a multiple of
+// the stamp width or its height of the stamp height); elsewhere the kernel steps the first
+// three alone. Each: value = a*px + b*py + c, covered if >= 0.
 inline constexpr int kRasterEdges = 5;
 
 // From how many stamp columns on a triangle's rows are narrowed to the stamps its edges reach.
@@ -95,7 +97,7 @@ template <class L> void lightQueued(FragmentQueue<L>& q) {
         lightQueued<L, false>(q);
 }
 
-template <class L, bool DepthTest, FragMode Mode, bool Perspective>
+template <class L, bool DepthTest, FragMode Mode, bool Perspective, int Edges>
 uint64_t drawTriangle(const TriSetup& t, const DrawStateK& ds, const TileJob& tile,
                       FragmentQueue<L>& queue) {
     using F = typename L::F;
@@ -118,8 +120,8 @@ uint64_t drawTriangle(const TriSetup& t, const DrawStateK& ds, const TileJob& ti
     ea[4] = 0, eb[4] = -1, ec[4] = tile.frameH - 1; // py <= frameH - 1
 
     // Classify over the region; keep partial edges as int32 (pipeline_limits.h bounds them).
-    int32_t a[kRasterEdges], b[kRasterEdges], e0[kRasterEdges];
-    for (int e = 0; e < kRasterEdges; ++e) {
+    int32_t a[Edges], b[Edges], e0[Edges];
+    for (int e = 0; e < Edges; ++e) {
         int64_t base = ea[e] * x0 + eb[e] * y0 + ec[e];
         int64_t lo = base + minI(ea[e] * spanX, 0) + minI(eb[e] * spanY, 0);
         int64_t hi = base + maxI(ea[e] * spanX, 0) + maxI(eb[e] * spanY, 0);
@@ -130,26 +132,26 @@ uint64_t drawTriangle(const TriSetup& t, const DrawStateK& ds, const TileJob& ti
         e0[e] = allIn ? 0 : int32_t(base);
     }
     // Per-lane offsets of each edge inside a stamp.
-    I laneOffset[kRasterEdges][steps];
-    for (int e = 0; e < kRasterEdges; ++e)
+    I laneOffset[Edges][steps];
+    for (int e = 0; e < Edges; ++e)
         for (int step = 0; step < steps; ++step)
             laneOffset[e][step] = I(a[e]) * L::loadI(&kStampLaneX[step * W]) +
                                   I(b[e]) * L::loadI(&kStampLaneY[step * W]);
 
-    I stride[kRasterEdges]; // an edge's change from one stamp column to the next
-    for (int e = 0; e < kRasterEdges; ++e) stride[e] = I(a[e] * limits::kStampW);
+    I stride[Edges]; // an edge's change from one stamp column to the next
+    for (int e = 0; e < Edges; ++e) stride[e] = I(a[e] * limits::kStampW);
     const F refX(t.refX), refY(t.refY), stampWidth(float(limits::kStampW));
     uint64_t written = 0;
     const int lastColumn = (x1 - x0) / limits::kStampW;
     for (int sy = y0; sy <= y1; sy += limits::kStampH) {
-        int32_t rowValue[kRasterEdges]; // at the row's first stamp
-        for (int e = 0; e < kRasterEdges; ++e) rowValue[e] = e0[e] + b[e] * (sy - y0);
+        int32_t rowValue[Edges]; // at the row's first stamp
+        for (int e = 0; e < Edges; ++e) rowValue[e] = e0[e] + b[e] * (sy - y0);
         // The stamp columns of this row that each edge leaves possibly covered: where its value
         // at the better of the row's pixel rows reaches 0 (exact per edge; the lanes decide).
         // Narrow bounds are cheaper to test stamp by stamp than to divide.
         int first = 0, last = lastColumn;
         if (lastColumn >= kSpanColumns) {
-            for (int e = 0; e < kRasterEdges; ++e) {
+            for (int e = 0; e < Edges; ++e) {
                 const int64_t best = int64_t(rowValue[e]) + maxI(b[e], 0) * (limits::kStampH - 1);
                 if (a[e] == 0) {
                     if (best < 0) last = -1;
@@ -166,11 +168,11 @@ uint64_t drawTriangle(const TriSetup& t, const DrawStateK& ds, const TileJob& ti
         // (exact integers in floats, so stepping them by the stamp width is exact too), and the
         // planes' row parts.
         const int firstX = x0 + first * limits::kStampW;
-        I edgeAt[kRasterEdges][steps];
+        I edgeAt[Edges][steps];
         F columnAt[steps], depthRow[steps], rwRow[steps], q1Row[steps], q2Row[steps];
         for (int step = 0; step < steps; ++step) {
             const int lane = step * W;
-            for (int e = 0; e < kRasterEdges; ++e)
+            for (int e = 0; e < Edges; ++e)
                 edgeAt[e][step] =
                     I(rowValue[e] + a[e] * (first * limits::kStampW)) + laneOffset[e][step];
             columnAt[step] = F(float(firstX)) + L::load(&kStampLaneXf[lane]);
@@ -187,7 +189,7 @@ uint64_t drawTriangle(const TriSetup& t, const DrawStateK& ds, const TileJob& ti
             for (int step = 0; step < steps; ++step) {
                 const int lane = step * W;
                 I edge = edgeAt[0][step];
-                for (int e = 1; e < kRasterEdges; ++e) edge = edge | edgeAt[e][step];
+                for (int e = 1; e < Edges; ++e) edge = edge | edgeAt[e][step];
                 auto mask = L::nonNegative(edge);
                 if (!L::any(mask)) continue;
 
@@ -236,8 +238,7 @@ uint64_t drawTriangle(const TriSetup& t, const DrawStateK& ds, const TileJob& ti
                 L::store(st.a + lane, L::select(mask, varying(kA, b1, b2), L::load(st.a + lane)));
             }
             for (int step = 0; step < steps; ++step) {
-                for (int e = 0; e < kRasterEdges; ++e)
-                    edgeAt[e][step] = edgeAt[e][step] + stride[e];
+                for (int e = 0; e < Edges; ++e) edgeAt[e][step] = edgeAt[e][step] + stride[e];
                 columnAt[step] = columnAt[step] + stampWidth;
             }
         }
@@ -245,14 +246,21 @@ uint64_t drawTriangle(const TriSetup& t, const DrawStateK& ds, const TileJob& ti
     return written;
 }
 
-template <class L, bool DepthTest>
+template <class L, bool DepthTest, int Edges>
 uint64_t drawTriangleMode(const TriSetup& t, const DrawStateK& ds, const TileJob& tile,
                           FragmentQueue<L>& queue) {
     if (ds.mode == FragMode::Color)
-        return drawTriangle<L, DepthTest, FragMode::Color, false>(t, ds, tile, queue);
+        return drawTriangle<L, DepthTest, FragMode::Color, false, Edges>(t, ds, tile, queue);
     if (ds.perspective)
-        return drawTriangle<L, DepthTest, FragMode::Phong, true>(t, ds, tile, queue);
-    return drawTriangle<L, DepthTest, FragMode::Phong, false>(t, ds, tile, queue);
+        return drawTriangle<L, DepthTest, FragMode::Phong, true, Edges>(t, ds, tile, queue);
+    return drawTriangle<L, DepthTest, FragMode::Phong, false, Edges>(t, ds, tile, queue);
+}
+
+template <class L, int Edges>
+uint64_t drawTriangleState(const TriSetup& t, const DrawStateK& ds, const TileJob& tile,
+                           FragmentQueue<L>& queue) {
+    return ds.depthTest ? drawTriangleMode<L, true, Edges>(t, ds, tile, queue)
+                        : drawTriangleMode<L, false, Edges>(t, ds, tile, queue);
 }
 
 // Writes the clear values into the tile's lazy planes, in whole vectors.
@@ -287,6 +295,7 @@ template <class L> uint64_t renderTileKernel(const TileJob& tile) {
     if (tile.lazy) fillLazyPlanes<L>(tile);
     FragmentQueue<L> queue;
     uint64_t written = 0;
+    const bool borders = tile.frameW % limits::kStampW != 0 || tile.frameH % limits::kStampH != 0;
     for (size_t i = 0; i < tile.count; ++i) {
         if (i + kAhead < tile.count) prefetch(i + kAhead);
         const TriSetup& t = *tile.tris[i];
@@ -295,8 +304,8 @@ template <class L> uint64_t renderTileKernel(const TileJob& tile) {
             lightQueued<L>(queue);
             queue.state = &ds;
         }
-        written += ds.depthTest ? drawTriangleMode<L, true>(t, ds, tile, queue)
-                                : drawTriangleMode<L, false>(t, ds, tile, queue);
+        written += borders ? drawTriangleState<L, kRasterEdges>(t, ds, tile, queue)
+                           : drawTriangleState<L, 3>(t, ds, tile, queue);
     }
     lightQueued<L>(queue);
     return written;
