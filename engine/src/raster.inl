@@ -182,10 +182,12 @@ uint64_t drawTriangle(const TriSetup& t, const DrawStateK& ds, const TileJob& ti
             q1Row[step] = planeRow<L>(t.q1, fy);
             q2Row[step] = planeRow<L>(t.q2, fy);
         }
-        StampData* row =
-            tile.stamps + ((sy - tile.y0) / limits::kStampH) * limits::kStampsPerTileRow;
+        // (Offsets inside the tile are >= 0: unsigned division by the stamp size is a shift.)
+        StampData* stamp = tile.stamps +
+                           unsigned(sy - tile.y0) / limits::kStampH * limits::kStampsPerTileRow +
+                           unsigned(firstX - tile.x0) / limits::kStampW;
         for (int sx = firstX; sx <= x0 + last * limits::kStampW; sx += limits::kStampW) {
-            StampData& st = row[(sx - tile.x0) / limits::kStampW];
+            StampData& st = *stamp++;
             for (int step = 0; step < steps; ++step) {
                 const int lane = step * W;
                 I edge = edgeAt[0][step];
