@@ -10,13 +10,14 @@ micro = json.load(open(micro_path))
 frames = [json.loads(line) for line in open(frames_path) if line.strip()]
 
 # The derived compute bound of the 8-lane Phong kernel (bench/README.md): vector ALU
-# instructions per 8-fragment step, 49 + 93 per light, through two pipes at 3.4 GHz.
+# instructions per 8-fragment step, 48 + 32 per light when x^s is by multiplies (s = 3) and
+# 48 + 75 per light by exp2(s log2 x) (s = 2.5), through two pipes at 3.4 GHz.
 GHZ, PIPES = 3.4, 2
-STEP_OPS, LIGHT_OPS = 49, 93
+STEP_OPS, LIGHT_OPS = 48, {"": 32, "_exp2": 75}
 
 
-def bound(lights):
-    return 8 * GHZ * 1e9 / ((STEP_OPS + LIGHT_OPS * lights) / PIPES)
+def bound(lights, path=""):
+    return 8 * GHZ * 1e9 / ((STEP_OPS + LIGHT_OPS[path] * lights) / PIPES)
 
 
 def median(name):
@@ -35,20 +36,24 @@ lines = [
     "",
     "## Shading kernel alone (L1-resident, perspective V)",
     "",
-    "| lights | scalar twin | 8 lanes | ratio | derived bound | 8 lanes / bound |",
-    "|---|---|---|---|---|---|",
+    "x^s with s = 3 is computed by multiplies (whole exponents), with s = 2.5 as exp2(s log2 x).",
+    "",
+    "| lights | s | scalar twin | 8 lanes | ratio | derived bound | 8 lanes / bound |",
+    "|---|---|---|---|---|---|---|",
 ]
-for data in ("persp", "sphere"):
-    for lights in (1, 3, 8):
-        s = median(f"shade/scalar_{data}/{lights}")
-        w = median(f"shade/simd_{data}/{lights}")
-        if not s or not w:
-            continue
-        fs, fw = s["fragments/s"], w["fragments/s"]
-        label = f"{lights} ({'random normals' if data == 'persp' else 'sphere: coherent stamps'})"
-        lines.append(f"| {label} | {fs / 1e6:.1f} M frag/s | {fw / 1e6:.1f} M frag/s | "
-                     f"{fw / fs:.2f}x | {bound(lights) / 1e6:.0f} M frag/s | "
-                     f"{100 * fw / bound(lights):.0f}% |")
+for path, s_label in (("", "3"), ("_exp2", "2.5")):
+    for data in ("persp", "sphere"):
+        for lights in (1, 3, 8):
+            s = median(f"shade/scalar_{data}{path}/{lights}")
+            w = median(f"shade/simd_{data}{path}/{lights}")
+            if not s or not w:
+                continue
+            fs, fw = s["fragments/s"], w["fragments/s"]
+            kind = "random normals" if data == "persp" else "sphere: coherent stamps"
+            b = bound(lights, path)
+            lines.append(f"| {lights} ({kind}) | {s_label} | {fs / 1e6:.1f} M frag/s | "
+                         f"{fw / 1e6:.1f} M frag/s | {fw / fs:.2f}x | {b / 1e6:.0f} M frag/s | "
+                         f"{100 * fw / b:.0f}% |")
 
 lines += ["", "## Vertex stage (64k vertices)", "", "| variant | scalar twin | 8 lanes | ratio |",
           "|---|---|---|---|"]

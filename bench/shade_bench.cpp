@@ -13,7 +13,9 @@ namespace {
 // Random fragments: every lane's normal independent (the worst case: no step can skip a light).
 // Sphere fragments: the front of a unit sphere 5 units away, in scan order, so neighbouring
 // lanes have neighbouring normals as in a rendered stamp.
-void shade(benchmark::State& state, gz::Backend backend, gz::Projection projection, bool sphere) {
+// s = 3 takes the multiply path of x^s (a whole exponent), s = 2.5 the exp2(s log2 x) one.
+void shade(benchmark::State& state, gz::Backend backend, gz::Projection projection, bool sphere,
+           float s) {
     const int lights = int(state.range(0));
     constexpr size_t n = 1024; // 1024 fragments * 12 arrays * 4 B = 48 KiB: L1/L2 resident
     std::mt19937 rng(7);
@@ -40,7 +42,7 @@ void shade(benchmark::State& state, gz::Backend backend, gz::Projection projecti
                               in[5].data(), in[6].data(), in[7].data(), in[8].data(), n};
     const gz::ColorsOut fout{out[0].data(), out[1].data(), out[2].data()};
     for (auto _ : state) {
-        gz::shadeFragments(fin, ls, {0.1f, 0.3f, 0.6f, 3.f}, projection, fout, backend);
+        gz::shadeFragments(fin, ls, {0.1f, 0.3f, 0.6f, s}, projection, fout, backend);
         benchmark::DoNotOptimize(out[0].data());
         benchmark::ClobberMemory();
     }
@@ -51,10 +53,14 @@ void shade(benchmark::State& state, gz::Backend backend, gz::Projection projecti
 } // namespace
 
 // clang-format off
-BENCHMARK_CAPTURE(shade, scalar_persp, gz::Backend::Scalar, gz::Projection::Perspective, false)->Arg(1)->Arg(3)->Arg(8);
-BENCHMARK_CAPTURE(shade, simd_persp, gz::Backend::Simd, gz::Projection::Perspective, false)->Arg(1)->Arg(3)->Arg(8);
-BENCHMARK_CAPTURE(shade, scalar_ortho, gz::Backend::Scalar, gz::Projection::Orthographic, false)->Arg(3);
-BENCHMARK_CAPTURE(shade, simd_ortho, gz::Backend::Simd, gz::Projection::Orthographic, false)->Arg(3);
-BENCHMARK_CAPTURE(shade, scalar_sphere, gz::Backend::Scalar, gz::Projection::Perspective, true)->Arg(1)->Arg(3)->Arg(8);
-BENCHMARK_CAPTURE(shade, simd_sphere, gz::Backend::Simd, gz::Projection::Perspective, true)->Arg(1)->Arg(3)->Arg(8);
+BENCHMARK_CAPTURE(shade, scalar_persp, gz::Backend::Scalar, gz::Projection::Perspective, false, 3.f)->Arg(1)->Arg(3)->Arg(8);
+BENCHMARK_CAPTURE(shade, simd_persp, gz::Backend::Simd, gz::Projection::Perspective, false, 3.f)->Arg(1)->Arg(3)->Arg(8);
+BENCHMARK_CAPTURE(shade, scalar_ortho, gz::Backend::Scalar, gz::Projection::Orthographic, false, 3.f)->Arg(3);
+BENCHMARK_CAPTURE(shade, simd_ortho, gz::Backend::Simd, gz::Projection::Orthographic, false, 3.f)->Arg(3);
+BENCHMARK_CAPTURE(shade, scalar_sphere, gz::Backend::Scalar, gz::Projection::Perspective, true, 3.f)->Arg(1)->Arg(3)->Arg(8);
+BENCHMARK_CAPTURE(shade, simd_sphere, gz::Backend::Simd, gz::Projection::Perspective, true, 3.f)->Arg(1)->Arg(3)->Arg(8);
+BENCHMARK_CAPTURE(shade, scalar_persp_exp2, gz::Backend::Scalar, gz::Projection::Perspective, false, 2.5f)->Arg(1)->Arg(3)->Arg(8);
+BENCHMARK_CAPTURE(shade, simd_persp_exp2, gz::Backend::Simd, gz::Projection::Perspective, false, 2.5f)->Arg(1)->Arg(3)->Arg(8);
+BENCHMARK_CAPTURE(shade, scalar_sphere_exp2, gz::Backend::Scalar, gz::Projection::Perspective, true, 2.5f)->Arg(3);
+BENCHMARK_CAPTURE(shade, simd_sphere_exp2, gz::Backend::Simd, gz::Projection::Perspective, true, 2.5f)->Arg(3);
 // clang-format on
