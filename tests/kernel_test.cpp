@@ -54,10 +54,20 @@ struct Fragments {
     size_t size() const { return nx.size(); }
 };
 
-Fragments makeFragments(uint32_t seed, size_t randomCount) {
+// `extremes` adds inputs the reference does not model, for the bit-identity test only: a normal
+// so short that flush-to-zero drops its squared components (normalize3 leaves it longer than
+// 1), and tiny negative colors, whose kA*c flushes to -0, next to lit fragments.
+Fragments makeFragments(uint32_t seed, size_t randomCount, bool extremes = false) {
     std::mt19937 rng(seed);
     std::uniform_real_distribution<float> u(-1.f, 1.f), c(0.f, 1.f);
     Fragments f;
+    if (extremes) {
+        f.push(1e-19f, 1e-19f, 1.1e-19f, 0, 0, -5, 0.5f, 0.5f, 0.5f);
+        f.push(0, 1, 0, 0.1f, 0.2f, -3, 0.5f, 0.5f, 0.5f); // lit by the first light
+        for (int i = 0; i < 3; ++i) // facing away from the first light, lit by others or not
+            f.push(float(i - 1), -1, 0, 0, 0, -2, -1e-20f, -1e-20f, -1e-20f);
+        f.push(0, 1, 0.1f, 0.1f, 0.2f, -3, -1e-20f, 0.5f, -1e-20f);
+    }
     const float tiny = std::numeric_limits<float>::denorm_min();
     // Zero-length, denormal-length, huge, tiny, back-facing and axis-aligned normals.
     f.push(0, 0, 0, 0, 0, -5, 0.5f, 0.5f, 0.5f);
@@ -101,6 +111,12 @@ std::vector<ShadeCase> shadeCases() {
         cases.push_back(c);
     }
     cases.push_back({{}, 0.2f, 0.7f, 0.9f, 10.f}); // no lights: ambient only
+    // A tiny kA: kA*c of a tiny negative color flushes to -0 (makeFragments' extremes).
+    cases.push_back({{light(0, 1, 0, 1, 1, 1, 0.3f, 0.6f), light(1, 0, 0, 1, 1, 1, 0.3f, 0.6f)},
+                     1e-20f,
+                     0.3f,
+                     0.6f,
+                     12.f});
     cases.push_back({{light(0, 1, 0, 4, 4, 4, 1, 1)}, 1.f, 1.f, 1.f, 2.f}); // terms clamp at 1
     // A light with a negative color component: the terms need the lower clamp too
     // (ShadeParams::termClamp is Both).
@@ -110,7 +126,16 @@ std::vector<ShadeCase> shadeCases() {
          0.7f,
          0.5f,
          12.f});
+    // kS*I overflowing to +inf: the terms take both clamps, as for a negative one.
+    cases.push_back({{light(0, 1, 0, 3e38f, 1, 1, 0.3f, 10.f)}, 0.1f, 0.3f, 10.f, 12.f});
     return cases;
+}
+
+bool finiteLights(const ShadeCase& c) {
+    for (const LightK& l : c.lights)
+        for (const float k : {l.kdR, l.kdG, l.kdB, l.ksR, l.ksG, l.ksB})
+            if (!std::isfinite(k)) return false;
+    return true;
 }
 
 std::vector<float> runShade(const Kernels& k, const Fragments& f, const ShadeCase& c, bool persp) {
@@ -136,7 +161,7 @@ std::vector<float> runShade(const Kernels& k, const Fragments& f, const ShadeCas
 }
 
 TEST(ShadeKernel, WideEqualsScalarBitForBit) {
-    const Fragments f = makeFragments(1, 4099); // not a multiple of 8: the tail path runs too
+    const Fragments f = makeFragments(1, 4099, true); // not a multiple of 8: the tail runs too
     for (const IsaKernels& isa : isaLevels())
         for (const ShadeCase& c : shadeCases())
             for (bool persp : {false, true}) {
@@ -157,6 +182,7 @@ TEST(ShadeKernel, MatchesReference) {
     for (const IsaKernels& isa : isaLevels())
         for (const ShadeCase& c : shadeCases())
             for (bool persp : {false, true}) {
+                if (!finiteLights(c)) continue; // the reference has no overflowing kS*I
                 std::vector<float> out = runShade(*isa.wide, f, c, persp);
                 std::vector<gzref::Light> lights;
                 for (const LightK& l : c.lights) {
@@ -302,9 +328,10 @@ TEST(RasterKernel, WideEqualsScalarOnRandomTriangles) {
     LightK lights[2] = {{0, 1, 0, 0.3f, 0.03f, 0.03f, 0.6f, 0.06f, 0.06f},
                         {0.6f, 0, 0.8f, 0.03f, 0.3f, 0.03f, 0.06f, 0.6f, 0.06f}};
     const ShadeParams sp{lights, 2, 0.1f, 12.f};
-    // A 61x58 frame inside one tile, where stamps straddle its right and bottom borders (the
-    // kernel steps the border half-planes too), and a 64x64 one, where none does.
-    for (const auto [W, H] : {std::pair{61, 58}, std::pair{64, 64}}) {
+    // Frames inside one tile: 61x58, where stamps straddle the right and bottom borders (the
+    // kernel steps the border half-planes too), and 60x58, where none does (the three edges
+    // alone; pixels past the borders are still in the tile).
+    for (const auto& [W, H] : {std::pair{61, 58}, std::pair{60, 58}}) {
         const TriList tris = randomTriangles(4, 300, W, H);
         ASSERT_GT(tris.size(), 200u);
         std::vector<StampData> initial(limits::kStampsPerTile);

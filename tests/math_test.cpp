@@ -5,6 +5,7 @@
 #define GZ_ISA mathtest
 #define GZ_ISA_FMA 0
 #include "kernels.h"
+#include "simd/cpu.h"
 #include "simd/lanes.h"
 
 namespace gz::mathtest {
@@ -87,9 +88,9 @@ TEST(KernelMath, PowWithinItsBound) {
 TEST(KernelMath, IntegerPowerWithinItsBound) {
     for (const uint32_t n : {1u, 2u, 3u, 5u, 12u, 64u, 127u, 128u, 1000u, 65535u, 65536u}) {
         const float cut = float(std::exp2(-25.0 / double(n)));
-        const double bound = double(n - 1) * 0x1p-24 * (1 + 1e-3);
+        const double bound = double(n - 1) * 0x1p-24 * (1 + double(n) * 0x1p-24);
         double worst = 0;
-        for (const float x : sweep(cut, 1.f, n > 1000 ? 3 : 257)) {
+        for (const float x : sweep(cut, 1.f, n > 1000 ? 7 : 257)) {
             const double want = std::pow(double(x), double(n));
             const float got = powInteger<Scalar>(x, n);
             ASSERT_LE(got, 1.f) << "x = " << x << ", n = " << n;
@@ -97,6 +98,7 @@ TEST(KernelMath, IntegerPowerWithinItsBound) {
             if (n > 1) worst = std::max(worst, std::abs(double(got) - want) / want / bound);
         }
         EXPECT_EQ(powInteger<Scalar>(1.f, n), 1.f);
+        EXPECT_EQ(powInteger<Scalar>(0.3f, 0), 1.f);
         if (n == 1) {
             EXPECT_EQ(powInteger<Scalar>(0.3f, n), 0.3f);
         }
@@ -120,6 +122,9 @@ TEST(KernelMath, ShadeParamsDerivedOnce) {
     EXPECT_EQ(ShadeParams(&bright, 1, 0.1f, 3.f).termClamp, TermClamp::Upper);
     EXPECT_EQ(ShadeParams(both, 2, 0.1f, 3.f).termClamp, TermClamp::Both);
     EXPECT_EQ(ShadeParams(&nan, 1, 0.1f, 3.f).termClamp, TermClamp::Both);
+    LightK infinite = positive;
+    infinite.ksR = INFINITY;
+    EXPECT_EQ(ShadeParams(&infinite, 1, 0.1f, 3.f).termClamp, TermClamp::Both);
     EXPECT_EQ(ShadeParams(nullptr, 0, 0.1f, 3.f).termClamp, TermClamp::None);
     EXPECT_EQ(ShadeParams(both, 1, 0.1f, 0.f).specularCut, INFINITY); // x^0 = 0^0 = 1
     for (const float s : {0.f, 0.5f, 2.5f, 12.25f, 65537.f, 1e9f, INFINITY, NAN})
@@ -161,11 +166,14 @@ TEST(KernelMath, SpecularDropsOnlyNegligibleTerms) {
 // kUnclampedTermMax, on the grounds that then no term reaches 1. Tested where the terms are
 // largest: N.L = 1 for the diffuse term, R.V = 1 for the specular one, with N = L and V = R
 // (and neighbours of both) as unnormalized vectors of every magnitude passed through
-// normalize3, as the fragment stage does; one light, kA = 0, so the red output is the one term.
+// normalize3, as the fragment stage does, under flush-to-zero as it runs (normals near 1e-19
+// lose their squared components and come out longer than 1); one light, kA = 0, so the red
+// output is the one term.
 TEST(KernelMath, UnclampedTermsStayBelowOne) {
+    ::gz::simd::FlushDenormals ftz;
     std::mt19937 rng(11);
     std::uniform_real_distribution<float> u(-1.f, 1.f), jitter(-1e-4f, 1e-4f);
-    std::uniform_real_distribution<float> exponent(-18.f, 18.f);
+    std::uniform_real_distribution<float> exponent(-21.f, 18.f);
     const float k = kUnclampedTermMax;
     float largest[2] = {0, 0};
     for (int i = 0; i < 200000; ++i) {

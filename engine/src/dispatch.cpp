@@ -5,6 +5,7 @@
 
 #include <gz/mesh.h>
 
+#include <cfloat>
 #include <cmath>
 
 namespace gz {
@@ -17,7 +18,9 @@ ShadeParams::ShadeParams(const LightK* lights_, int lightCount_, float kA_, floa
     for (int i = 0; i < lightCount; ++i) {
         const LightK& l = lights[i];
         for (const float k : {l.kdR, l.kdG, l.kdB, l.ksR, l.ksG, l.ksB}) {
-            nonNegative = nonNegative && k >= 0.f;
+            // Infinite k gives 0 * inf = NaN on unlit lanes: only clamp01 maps that to the 0
+            // a skipped lane adds.
+            nonNegative = nonNegative && k >= 0.f && k <= FLT_MAX;
             belowOne = belowOne && k <= kUnclampedTermMax;
         }
     }

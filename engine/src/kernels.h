@@ -28,15 +28,16 @@ struct LightK {
     float ksR, ksG, ksB;
 };
 
-// The largest kD*I or kS*I whose terms need no clamp. lightPhong's diffuse max(N.L, 0) is at
-// most 1 + 2^-19 for a unit N (normalize3's rsqrt and Newton step: 2^-22; N.L's roundings: 3 ulp)
-// and its specular at most 1 + 2^-22 (exp2NonPositive clamps its exponent to <= 0, where its
-// polynomial is <= 1, or 0^s = 1), so k <= 1 - 2^-14 keeps every term below 1 - 2^-15.
+// The largest kD*I or kS*I whose terms need no clamp. lightPhong's diffuse min(max(N.L, 0), 1)
+// is at most 1 and its specular at most 1 + 2^-22 (powInteger takes x <= 1; exp2NonPositive
+// clamps its exponent to <= 0, where its polynomial is <= 1; 0^0 = 1), so k <= 1 - 2^-14 keeps
+// every term below 1 - 2^-15.
 inline constexpr float kUnclampedTermMax = 1.f - 0x1p-14f;
 
-// How the lit terms are clamped to [0, 1] (gz/gz.h): both ends (some kD*I or kS*I is negative),
-// only the upper end (all are >= 0), or not at all (all lie in [0, kUnclampedTermMax]; then the
-// clamps cannot act and each term is one multiply-add into the sum).
+// How the lit terms are clamped to [0, 1] (gz/gz.h): both ends (some kD*I or kS*I is negative,
+// infinite or NaN), only the upper end (all are finite and >= 0), or not at all (all lie in
+// [0, kUnclampedTermMax]; then the clamps cannot act and each term is one multiply-add into
+// the sum).
 enum class TermClamp : uint8_t { None, Upper, Both };
 
 // A draw's lights and material as the lighting code uses them. The last three members are

@@ -11,7 +11,8 @@
 // Up to five half-planes per triangle and tile: the three edges and the frame's right and bottom
 // borders, which matter only where stamps reach past the frame (its width is not a multiple of
 // the stamp width or its height of the stamp height); elsewhere the kernel steps the first
-// three alone. Each: value = a*px + b*py + c, covered if >= 0.
+// three alone (setup clamps every triangle's bounds to the frame, TriSetup::minX..maxY, so the
+// stamps a triangle visits then lie inside it). Each: value = a*px + b*py + c, covered if >= 0.
 inline constexpr int kRasterEdges = 5;
 
 // From how many stamp columns on a triangle's rows are narrowed to the stamps its edges reach.

@@ -98,12 +98,14 @@ inline typename L::F powNonNegative(typename L::F x, typename L::F s, typename L
     return L::select(x > F(0.f), exp2NonPositive<L>(lg * s), powOfZero);
 }
 
-// x^n for 0 <= x <= 1 and a whole n >= 1, by repeated squaring: at most 2 log2(n) multiplies.
-// Every product of values <= 1 is <= 1, so the result is too. Each multiply adds a rounding of
-// at most 2^-24 relative, weighted by its operands' powers: the relative error is below
-// (n - 1) 2^-24, within powNonNegative's bound at every n (its ln2 * 2e-7 s term alone is larger).
-// Above 2^-25 (the specular cut) no product underflows, since every partial power is >= x^n.
+// x^n for 0 <= x <= 1 and a whole n, by repeated squaring: at most 2 log2(n) multiplies.
+// Every product of values <= 1 is <= 1, so the result is too. The n - 1 products' roundings
+// (2^-24 relative each, weighted by their operands' powers) give a relative error below
+// (1 + 2^-24)^(n-1) - 1 < (n - 1) 2^-24 (1 + n 2^-24), within powNonNegative's bound at every
+// n (its ln2 * 2e-7 s term alone is larger). Above 2^-25 (the specular cut) no product
+// underflows, since every partial power is >= x^n.
 template <class L> inline typename L::F powInteger(typename L::F x, uint32_t n) {
+    if (n == 0) return typename L::F(1.f);
     for (; (n & 1u) == 0; n >>= 1) x = x * x;
     typename L::F result = x; // x^(the lowest set bit of n)
     for (n >>= 1; n != 0; n >>= 1) {
@@ -145,8 +147,9 @@ inline void lightPhong(const ShadeParams& sp, typename L::F nx, typename L::F ny
     const F kA(sp.kA), s(sp.s), powOfZero(sp.s == 0.f ? 1.f : 0.f), zero(0.f);
     const F cut(sp.specularCut);
     const bool specularEverywhere = sp.s == 0.f; // x^0 = 1: a lit lane's term is kS I
-    // kA*c + 0: the sum starts at +0 rather than -0, so a light that adds +0 to every lane can
-    // be skipped without changing a bit (below).
+    // The sums start at kA*c. A light or term skipped below would have added +0 to the lanes
+    // it skips, which changes at most a -0 sum into +0 (a sum is -0 where flush-to-zero
+    // flushed a tiny negative one); the sums get + 0 at the end, so skipping changes no bit.
     F outR = L::madd(r, kA, zero), outG = L::madd(g, kA, zero), outB = L::madd(b, kA, zero);
     for (int i = 0; i < sp.lightCount; ++i) {
         const LightK& l = sp.lights[i];
@@ -168,14 +171,16 @@ inline void lightPhong(const ShadeParams& sp, typename L::F nx, typename L::F ny
         } else {
             rdv = rz;
         }
-        // Diffuse: max(N.L, 0) kD I.
-        const F diffuse = L::max(ndl, zero);
+        // Diffuse: max(N.L, 0) kD I. N.L <= 1 for a unit N; the min keeps it so where flush-to-
+        // zero left a tiny normal longer than 1 (its squared components flushed), so no term
+        // can pass kD I (TermClamp::None relies on it).
+        const F diffuse = L::min(L::max(ndl, zero), F(1.f));
         addTerms<L>(sp.termClamp, diffuse, l.kdR, l.kdG, l.kdB, outR, outG, outB);
         // Specular: no highlight on the side facing away from the light, and x^s evaluated only
         // where it is not negligible (x >= specularCut, see ShadeParams). For s > 0 the term is
-        // then exactly +0 wherever no pow is needed, and adding +0 changes no bit (the sums are
-        // never -0: they start at +0), so without any such lane the term is skipped: the lanes
-        // hold nearby pixels, and away from highlights no lane needs it.
+        // then exactly +0 wherever no pow is needed, and adding +0 changes at most the sign of
+        // a -0 sum (made +0 at the end), so without any such lane the term is skipped: the
+        // lanes hold nearby pixels, and away from highlights no lane needs it.
         const F x = L::max(rdv, zero);
         const auto needPow = lit & (x >= cut);
         if (!specularEverywhere && !L::any(needPow)) continue;
@@ -188,9 +193,9 @@ inline void lightPhong(const ShadeParams& sp, typename L::F nx, typename L::F ny
         }
         addTerms<L>(sp.termClamp, specular, l.ksR, l.ksG, l.ksB, outR, outG, outB);
     }
-    r = outR;
-    g = outG;
-    b = outB;
+    r = outR + zero;
+    g = outG + zero;
+    b = outB + zero;
 }
 
 // The unit direction to the eye from the eye-space position (ex, ey, ez): -normalize(E) under
