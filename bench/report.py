@@ -10,10 +10,10 @@ micro = json.load(open(micro_path))
 frames = [json.loads(line) for line in open(frames_path) if line.strip()]
 
 # The derived compute bound of the 8-lane Phong kernel (bench/README.md): vector ALU
-# instructions per 8-fragment step, 48 + 32 per light when x^s is by multiplies (s = 3) and
-# 48 + 75 per light by exp2(s log2 x) (s = 2.5), through two pipes at 3.4 GHz.
+# instructions per 8-fragment step, 51 + 33 per light when x^s is by multiplies (s = 3) and
+# 51 + 76 per light by exp2(s log2 x) (s = 2.5), through two pipes at 3.4 GHz.
 GHZ, PIPES = 3.4, 2
-STEP_OPS, LIGHT_OPS = 48, {"": 32, "_exp2": 75}
+STEP_OPS, LIGHT_OPS = 51, {"": 33, "_exp2": 76}
 
 
 def bound(lights, path=""):
