@@ -122,7 +122,44 @@ uint64_t drawTriangle(const TriSetup& t, const DrawStateK& ds, const TileJob& ti
 
     // Classify over the region; keep partial edges as int32 (pipeline_limits.h bounds them).
     int32_t a[Edges], b[Edges], e0[Edges];
-    for (int e = 0; e < Edges; ++e) {
+    int firstScalarEdge = 0;
+#if GZ_ISA_FMA
+    // The triangle's three edges at once in int64 lanes (exact integers, so the same a, b, e0
+    // as the scalar loop below, which takes the frame's borders).
+    {
+        static_assert(offsetof(TriSetup, b) == offsetof(TriSetup, a) + 12 &&
+                          offsetof(TriSetup, c) == offsetof(TriSetup, b) + 12 &&
+                          offsetof(TriSetup, minX) == offsetof(TriSetup, c) + 24,
+                      "lane 3 of each load reads the next field (ignored)");
+        const __m256i ca =
+            _mm256_cvtepi32_epi64(_mm_loadu_si128(reinterpret_cast<const __m128i*>(t.a)));
+        const __m256i cb =
+            _mm256_cvtepi32_epi64(_mm_loadu_si128(reinterpret_cast<const __m128i*>(t.b)));
+        const __m256i cc = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(t.c));
+        const __m256i zero = _mm256_setzero_si256();
+        const __m256i base =
+            _mm256_add_epi64(_mm256_add_epi64(_mm256_mul_epi32(ca, _mm256_set1_epi64x(x0)),
+                                              _mm256_mul_epi32(cb, _mm256_set1_epi64x(y0))),
+                             cc);
+        const __m256i as = _mm256_mul_epi32(ca, _mm256_set1_epi64x(spanX));
+        const __m256i bs = _mm256_mul_epi32(cb, _mm256_set1_epi64x(spanY));
+        const __m256i aNeg = _mm256_cmpgt_epi64(zero, as), bNeg = _mm256_cmpgt_epi64(zero, bs);
+        const __m256i lo = _mm256_add_epi64(
+            base, _mm256_add_epi64(_mm256_and_si256(as, aNeg), _mm256_and_si256(bs, bNeg)));
+        const __m256i hi = _mm256_add_epi64(
+            base, _mm256_add_epi64(_mm256_andnot_si256(aNeg, as), _mm256_andnot_si256(bNeg, bs)));
+        if (_mm256_movemask_pd(_mm256_castsi256_pd(_mm256_cmpgt_epi64(zero, hi))) & 7) return 0;
+        const __m256i partial = _mm256_cmpgt_epi64(zero, lo);
+        alignas(32) int64_t pa[4], pb[4], pe[4];
+        _mm256_store_si256(reinterpret_cast<__m256i*>(pa), _mm256_and_si256(ca, partial));
+        _mm256_store_si256(reinterpret_cast<__m256i*>(pb), _mm256_and_si256(cb, partial));
+        _mm256_store_si256(reinterpret_cast<__m256i*>(pe), _mm256_and_si256(base, partial));
+        for (int e = 0; e < 3; ++e)
+            a[e] = int32_t(pa[e]), b[e] = int32_t(pb[e]), e0[e] = int32_t(pe[e]);
+        firstScalarEdge = 3;
+    }
+#endif
+    for (int e = firstScalarEdge; e < Edges; ++e) {
         int64_t base = ea[e] * x0 + eb[e] * y0 + ec[e];
         int64_t lo = base + minI(ea[e] * spanX, 0) + minI(eb[e] * spanY, 0);
         int64_t hi = base + maxI(ea[e] * spanX, 0) + maxI(eb[e] * spanY, 0);
