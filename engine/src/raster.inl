@@ -178,7 +178,9 @@ uint64_t drawTriangle(const TriSetup& t, const DrawStateK& ds, const TileJob& ti
 
     I stride[Edges]; // an edge's change from one stamp column to the next
     for (int e = 0; e < Edges; ++e) stride[e] = I(a[e] * limits::kStampW);
-    const F refX(t.refX), refY(t.refY), stampWidth(float(limits::kStampW));
+    const F refX(t.refX), refY(t.refY);
+    // (Not stampWidth(float(limits::kStampW)): clang parses that as a function declaration.)
+    const F stampWidth = F(float(limits::kStampW));
     uint64_t written = 0;
     const int lastColumn = (x1 - x0) / limits::kStampW;
     for (int sy = y0; sy <= y1; sy += limits::kStampH) {
