@@ -128,7 +128,7 @@ struct Wide {
 
     // Lanes whose int is >= 0, as a float mask.
     static M nonNegative(I i) {
-        auto b = i > I(-1); // one compare (>= is two)
+        auto b = i > I(-1);
 #if GZ_ISA_FMA
         return M(_mm256_castsi256_ps(b));
 #else

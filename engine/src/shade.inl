@@ -144,7 +144,7 @@ inline void lightPhong(const ShadeParams& sp, typename L::F nx, typename L::F ny
                        typename L::F vx, typename L::F vy, typename L::F vz, typename L::F& r,
                        typename L::F& g, typename L::F& b) {
     using F = typename L::F;
-    const F kA(sp.kA), s(sp.s), powOfZero(sp.s == 0.f ? 1.f : 0.f), zero(0.f);
+    const F kA(sp.kA), s(sp.s), zero(0.f), one(1.f);
     const F cut(sp.specularCut);
     const bool specularEverywhere = sp.s == 0.f; // x^0 = 1: a lit lane's term is kS I
     // The sums start at kA*c. A light or term skipped below would have added +0 to the lanes
@@ -174,7 +174,7 @@ inline void lightPhong(const ShadeParams& sp, typename L::F nx, typename L::F ny
         // Diffuse: max(N.L, 0) kD I. N.L <= 1 for a unit N; the min keeps it so where flush-to-
         // zero left a tiny normal longer than 1 (its squared components flushed), so no term
         // can pass kD I (TermClamp::None relies on it).
-        const F diffuse = L::min(L::max(ndl, zero), F(1.f));
+        const F diffuse = L::min(L::max(ndl, zero), one);
         addTerms<L>(sp.termClamp, diffuse, l.kdR, l.kdG, l.kdB, outR, outG, outB);
         // Specular: no highlight on the side facing away from the light, and x^s evaluated only
         // where it is not negligible (x >= specularCut, see ShadeParams). For s > 0 the term is
@@ -183,13 +183,15 @@ inline void lightPhong(const ShadeParams& sp, typename L::F nx, typename L::F ny
         // lanes hold nearby pixels, and away from highlights no lane needs it.
         const F x = L::max(rdv, zero);
         const auto needPow = lit & (x >= cut);
-        if (!specularEverywhere && !L::any(needPow)) continue;
-        F specular = L::select(lit, powOfZero, zero);
-        if (L::any(needPow)) {
+        F specular;
+        if (specularEverywhere) {
+            specular = L::select(lit, one, zero); // the cut is +inf: no lane needs a pow
+        } else {
+            if (!L::any(needPow)) continue;
             // R.V can pass 1 by rounding; the squarings would carry that into the power.
-            const F power = sp.integerPower != 0 ? powInteger<L>(L::min(x, F(1.f)), sp.integerPower)
-                                                 : powNonNegative<L>(x, s, powOfZero);
-            specular = L::select(needPow, power, specular);
+            const F power = sp.integerPower != 0 ? powInteger<L>(L::min(x, one), sp.integerPower)
+                                                 : powNonNegative<L>(x, s, zero);
+            specular = L::select(needPow, power, zero);
         }
         addTerms<L>(sp.termClamp, specular, l.ksR, l.ksG, l.ksB, outR, outG, outB);
     }
