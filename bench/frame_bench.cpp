@@ -35,6 +35,7 @@ void frame(benchmark::State& state, const char* scene, gz::Backend backend) {
         state.SetIterationTime(report.msMedian / 1e3);
     }
     state.counters["fragments"] = double(report.fragments);
+    state.counters["lit"] = double(report.lit);
 }
 
 } // namespace

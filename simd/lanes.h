@@ -135,6 +135,15 @@ struct Wide {
         return M(_mm_castsi128_ps(b));
 #endif
     }
+    // Lanes where two ints are equal, as a float mask.
+    static M equal(I a, I b) {
+        auto e = a == b;
+#if GZ_ISA_FMA
+        return M(_mm256_castsi256_ps(e));
+#else
+        return M(_mm_castsi128_ps(e));
+#endif
+    }
     static unsigned bits(M m) {
 #if GZ_ISA_FMA
         return unsigned(_mm256_movemask_ps(m));
@@ -230,6 +239,7 @@ struct Scalar {
     static I shiftLeft(I i, int n) { return I(uint32_t(i) << n); }
 
     static M nonNegative(I i) { return i >= 0; }
+    static M equal(I a, I b) { return a == b; }
     static unsigned bits(M m) { return m ? 1u : 0u; }
     static bool any(M m) { return m; }
     static int count(M m) { return m ? 1 : 0; }

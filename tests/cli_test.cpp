@@ -221,8 +221,8 @@ TEST_F(Cli, RendersAndPrintsStats) {
         EXPECT_FALSE(stats.back().empty()) << "not a flat JSON object: " << line;
     }
     ASSERT_EQ(stats.size(), 2u) << r.out;
-    for (const char* key : {"image", "width", "height", "triangles", "fragments", "backend",
-                            "threads", "ms_best", "ms_median"}) {
+    for (const char* key : {"image", "width", "height", "triangles", "fragments", "lit",
+                            "backend", "threads", "ms_best", "ms_median"}) {
         EXPECT_EQ(stats[0].count(key), 1u) << key;
     }
     EXPECT_EQ(stats[0]["image"], (out / "a.png").string());
@@ -230,6 +230,7 @@ TEST_F(Cli, RendersAndPrintsStats) {
     EXPECT_EQ(stats[0]["height"], "16");
     EXPECT_EQ(stats[0]["triangles"], "1");
     EXPECT_GT(std::stoull(stats[0]["fragments"]), 0u);
+    EXPECT_EQ(stats[0]["lit"], "0"); // no lighting
     EXPECT_EQ(stats[0]["backend"], "scalar");
     EXPECT_EQ(stats[0]["threads"], "1");
     EXPECT_LE(std::stod(stats[0]["ms_best"]), std::stod(stats[0]["ms_median"]));

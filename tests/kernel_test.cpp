@@ -286,7 +286,7 @@ TileRun runTile(const Kernels& k, const TriList& tris, const DrawStateK& ds,
                 {kClearRgba[0], kClearRgba[1], kClearRgba[2], kClearRgba[3]},
                 kClearDepth};
     simd::FlushDenormals ftz;
-    run.written = k.renderTile(job);
+    run.written = k.renderTile(job).written;
     return run;
 }
 

@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdio>
 
 namespace {
@@ -170,6 +171,72 @@ TEST(Draws, ImmediateModeEqualsDrawMesh) {
     }
     gz.end();
     EXPECT_TRUE(sameBits(expected, gz.toImage()));
+}
+
+// Phong lighting waits until the end of each tile's pass (raster.inl): in the meantime a pixel
+// holds its pending fragment's barycentrics and triangle in its color planes. Draws of every
+// mode and of different lights and materials, with and without the depth test, all over the
+// same tiles: a pending fragment overwritten by a Color or Gouraud one must not be lit, one
+// overwritten by another draw's Phong fragment must be lit with that draw's lights and material.
+TEST(Deferred, MixedDrawsInOneTileMatchAcrossBackendsAndReference) {
+    for (bool perspective : {false, true}) {
+        SceneSpec s = randomScene(40 + perspective, perspective, true, true, true);
+        const DrawSpec base = s.draws[0]; // lookAt resets the model matrix: each draw's own
+        const auto add = [&](uint32_t seed, int triangles, bool lighting, bool phong, bool depth) {
+            DrawSpec d = base;
+            d.mesh = randomMesh(seed, triangles, 2.5f);
+            d.lighting = lighting, d.phong = phong, d.depthTest = depth;
+            d.lights = {{{0.f, 0.2f, -1}, {0.9f, 0.3f, 0.5f}}};
+            d.kA = 0.3f, d.kD = 0.6f, d.kS = 0.4f, d.s = 2.5f;
+            s.draws.push_back(std::move(d));
+        };
+        s.draws[0].mesh = randomMesh(50, 150, 2.5f); // Phong, the first lights and material
+        add(51, 150, false, false, true);            // colors only
+        add(52, 150, true, true, true);              // Phong, other lights and material
+        add(53, 150, true, false, true);             // Gouraud
+        add(54, 60, true, true, false);              // Phong without the depth test
+        add(55, 40, false, false, false);            // colors only without the depth test
+        checkScene(s, std::string("mixed ") + (perspective ? "persp" : "ortho"), 3000);
+    }
+}
+
+// Only fragments still visible at the end are lit: on a cloud of 400 overlapping triangles, one
+// per covered pixel (the depth buffer tells which pixels were covered), at every width, while
+// more fragments than that are written. Gouraud lights no fragment; a Color draw over the whole
+// frame leaves none to light.
+TEST(Deferred, HiddenFragmentsAreNotLit) {
+    for (const gz::Options& o : allBackends()) {
+        const SceneSpec phong = randomScene(60, true, true, true, true);
+        std::vector<float> depth;
+        gz::FrameStats st;
+        renderGz(phong, o, &depth, &st);
+        const auto covered = uint64_t(std::count_if(
+            depth.begin(), depth.end(), [&](float d) { return d != phong.clearDepth; }));
+        EXPECT_GT(covered, 3000u) << describe(o);
+        EXPECT_EQ(st.lit, covered) << describe(o);
+        EXPECT_GT(st.fragments, covered + covered / 4) << describe(o) << ": the scene overdraws";
+
+        renderGz(randomScene(60, true, true, false, true), o, nullptr, &st);
+        EXPECT_EQ(st.lit, 0u) << describe(o) << ": Gouraud lights vertices";
+
+        SceneSpec covering = phong;
+        DrawSpec cover = phong.draws[0];
+        cover.lighting = false, cover.depthTest = false;
+        cover.transforms = [](gz::Gz& gz) { // NDC: the identity view and projection
+            gz.lookAt({0, 0, 0}, {0, 0, -1}, {0, 1, 0});
+            gz.orthographic(-1, 1, -1, 1, -1, 1);
+        };
+        cover.perspective = false;
+        cover.mesh = gz::Mesh{};
+        const float xs[6] = {-1, 1, 1, -1, 1, -1}, ys[6] = {-1, -1, 1, -1, 1, 1};
+        for (int i = 0; i < 6; ++i)
+            cover.mesh.addVertex(xs[i], ys[i], 0, 0, 0, 1, 0.5f, 0.5f, 0.5f, 1);
+        covering.draws.push_back(cover);
+        const gz::Image img = renderGz(covering, o, nullptr, &st);
+        EXPECT_EQ(st.lit, 0u) << describe(o) << ": every Phong fragment is overwritten";
+        EXPECT_EQ(img.pixel(0, 0)[0], 0.5f);
+        EXPECT_EQ(img.pixel(156, 82)[1], 0.5f);
+    }
 }
 
 TEST(Draws, ManyDrawsPastThePendingLimitKeepSubmissionOrder) {

@@ -45,7 +45,7 @@ inline gzref::Mat4 toRef(const glm::dmat4& m) {
 
 // Renders with the engine through the facade.
 inline gz::Image renderGz(const SceneSpec& s, const gz::Options& o,
-                          std::vector<float>* depth = nullptr) {
+                          std::vector<float>* depth = nullptr, gz::FrameStats* stats = nullptr) {
     gz::Gz gz(o);
     gz.initFrameSize(s.width, s.height);
     gz.clearColor(s.clearColor);
@@ -62,6 +62,7 @@ inline gz::Image renderGz(const SceneSpec& s, const gz::Options& o,
         gz.drawMesh(d.mesh);
     }
     if (depth) *depth = gz.depthImage();
+    if (stats) *stats = gz.stats();
     return gz.toImage();
 }
 

@@ -149,15 +149,15 @@ void Frame::append(TriList* parts, const PartBins* bins, size_t count, tbb::task
     }
 }
 
-uint64_t Frame::render(const Kernels& kernels, tbb::task_arena& arena) {
-    std::atomic<uint64_t> written{0};
+FragmentCounts Frame::render(const Kernels& kernels, tbb::task_arena& arena) {
+    std::atomic<uint64_t> written{0}, lit{0};
     if (pending_ != 0) {
         arena.execute([&] {
             tbb::parallel_for(
                 tbb::blocked_range<size_t>(0, bins_.size(), 1),
                 [&](const tbb::blocked_range<size_t>& range) {
                     simd::FlushDenormals ftz;
-                    uint64_t local = 0;
+                    FragmentCounts local;
                     for (size_t tile = range.begin(); tile != range.end(); ++tile) {
                         const auto& tris = bins_[tile];
                         if (tris.empty()) continue;
@@ -172,15 +172,18 @@ uint64_t Frame::render(const Kernels& kernels, tbb::task_arena& arena) {
                                     lazy_[tile],
                                     {clearRgba_[0], clearRgba_[1], clearRgba_[2], clearRgba_[3]},
                                     clearDepth_};
-                        local += kernels.renderTile(job);
+                        const FragmentCounts counts = kernels.renderTile(job);
+                        local.written += counts.written;
+                        local.lit += counts.lit;
                         lazy_[tile] = 0;
                     }
-                    written += local;
+                    written += local.written;
+                    lit += local.lit;
                 });
         });
     }
     releasePending();
-    return written;
+    return {written, lit};
 }
 
 void Frame::clear(bool color, bool depth, const float rgba[4], float depthValue) {

@@ -55,8 +55,8 @@ class Frame {
     };
     void binPart(const TriList& part, PartBins& bins) const;
     void append(TriList* parts, const PartBins* bins, size_t count, tbb::task_arena& arena);
-    // Renders every pending triangle; returns the fragments written.
-    uint64_t render(const Kernels& kernels, tbb::task_arena& arena);
+    // Renders every pending triangle.
+    FragmentCounts render(const Kernels& kernels, tbb::task_arena& arena);
 
     // Fills the chosen planes (call after render()). Lazily: a tile's planes hold the clear
     // values without being written until a triangle lands in the tile (the tile kernel then

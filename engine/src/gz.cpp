@@ -99,7 +99,11 @@ struct Gz::Impl {
         return perThread[size_t(tbb::this_task_arena::current_thread_index())];
     }
 
-    void finish() { st.stats.fragments += frame.render(*kernels, arena); }
+    void finish() {
+        const FragmentCounts counts = frame.render(*kernels, arena);
+        st.stats.fragments += counts.written;
+        st.stats.lit += counts.lit;
+    }
     void draw(const Mesh& mesh);
     void vertexRange(const VertexJob& job, size_t n, SoaPlanes<kVertexIn>& tail) const;
     void runVertexStage(const VertexJob& job, size_t n);

@@ -148,9 +148,15 @@ struct SetupDone {
     size_t triangles, records;
 };
 
+// What a tile's rendering did: fragments written (covered, in the frame, passing the depth
+// test), and fragments lit one by one (Phong's, only those still visible at the end).
+struct FragmentCounts {
+    uint64_t written = 0, lit = 0;
+};
+
 struct Kernels {
     void (*vertexStage)(const VertexJob&);
-    uint64_t (*renderTile)(const TileJob&); // returns the fragments written
+    FragmentCounts (*renderTile)(const TileJob&);
     void (*shade)(const ShadeJob&);
     SetupDone (*setup)(const SetupJob&); // null: setup.cpp's scalar code does every triangle
 };

@@ -4,9 +4,17 @@
 // Produces: the tile's depth and colors, stamp by stamp. Per triangle, each edge is classified
 // once against the covered stamp region in int64 (all-out: skip the triangle; all-in: drop the
 // edge); the remaining edges are stepped in int32 lanes. A wide step covers L::size lanes of a
-// 4x2 stamp: the depth test and interpolation run on the whole step under its mask; a Phong
-// step's covered lanes then wait, packed, in a FragmentQueue, which normalizes and lights them
-// on full vectors and stores them back in submission order.
+// 4x2 stamp: the depth test and interpolation run on the whole step under its mask.
+//
+// Phong lighting is deferred to the end of the tile, so fragments that a later one overwrites
+// are never lit (a closed mesh drawn in any order overwrites many: a third of the sphere's).
+// A Phong fragment that passes the depth test leaves its perspective-correct barycentrics and
+// its triangle in its pixel's r, g, b planes (which the lighting overwrites anyway) and sets
+// the pixel's pending bit; a Color fragment clears it. Without blending a pixel's color is that
+// of its last fragment, and lighting is a function of that fragment alone, so lighting only the
+// pending pixels at the end gives every bit the immediate lighting would: resolveDeferred
+// interpolates their varyings, packs them into a FragmentQueue, which normalizes and lights
+// them on full vectors, and stores them back.
 
 // Up to five half-planes per triangle and tile: the three edges and the frame's right and bottom
 // borders, which matter only where stamps reach past the frame (its width is not a multiple of
@@ -35,14 +43,12 @@ inline typename L::F planeAt(const Plane& p, typename L::F row, typename L::F fx
     return L::madd(F(p.dx), fx, row);
 }
 
-// Phong fragments between raster and lighting. Fused into one loop, the raster's edge, plane
-// and varying state and the lighting's competed for registers (the loop spilled); apart, each
-// loop keeps its own. Each step's covered lanes (after the depth test) are packed here in order
-// (small triangles cover few lanes of a stamp: on 5-pixel triangles 38% of a step's lanes were
-// covered), so the lighting runs on full vectors; lit, they are spread back to their stamps.
-// Fragments of one draw state wait here in submission order and are lit when the queue is
-// full, when the next triangle has another state, and at the end of the tile, so every pixel's
-// writes keep their order.
+// Pending Phong fragments between their varyings and the lighting. The pending lanes of a step
+// that belong to one triangle are packed here (small triangles cover few lanes of a stamp: on
+// 5-pixel triangles 38% of a step's lanes were covered), so the lighting runs on full vectors;
+// lit, they are spread back to their stamps. Fragments of one draw state wait here, lit when
+// the queue is full or the next fragment has another state (every pixel has one pending
+// fragment at most, so the order of lighting does not matter).
 template <class L> struct FragmentQueue {
     static constexpr int kCapacity = 256; // fragments, a multiple of L::size
     static_assert(kCapacity % L::size == 0, "whole vectors: the lighting loads are aligned");
@@ -98,9 +104,14 @@ template <class L> void lightQueued(FragmentQueue<L>& q) {
         lightQueued<L, false>(q);
 }
 
-template <class L, bool DepthTest, FragMode Mode, bool Perspective, int Edges>
-uint64_t drawTriangle(const TriSetup& t, const DrawStateK& ds, const TileJob& tile,
-                      FragmentQueue<L>& queue) {
+// The pending bits of a tile's pixels: per stamp, bit j for lane j.
+struct PendingBits {
+    uint8_t stamp[limits::kStampsPerTile];
+};
+
+template <class L, bool DepthTest, FragMode Mode, int Edges>
+uint64_t drawTriangle(const TriSetup& t, uint32_t index, const TileJob& tile,
+                      PendingBits& pending) {
     using F = typename L::F;
     using I = typename L::I;
     constexpr int W = L::size;
@@ -181,6 +192,7 @@ uint64_t drawTriangle(const TriSetup& t, const DrawStateK& ds, const TileJob& ti
     const F refX(t.refX), refY(t.refY);
     // (Not stampWidth(float(limits::kStampW)): clang parses that as a function declaration.)
     const F stampWidth = F(float(limits::kStampW));
+    const F tag = L::asFloat(typename L::I(int32_t(index))); // the triangle, for Phong
     uint64_t written = 0;
     const int lastColumn = (x1 - x0) / limits::kStampW;
     for (int sy = y0; sy <= y1; sy += limits::kStampH) {
@@ -248,36 +260,25 @@ uint64_t drawTriangle(const TriSetup& t, const DrawStateK& ds, const TileJob& ti
                 F invW = reciprocal<L>(planeAt<L>(t.rw, rwRow[step], fx));
                 F b1 = planeAt<L>(t.q1, q1Row[step], fx) * invW;
                 F b2 = planeAt<L>(t.q2, q2Row[step], fx) * invW;
-                // Per lane: packing the lanes first and interpolating after gives the same bits.
-                auto varying = [&](int k, F w1, F w2) {
-                    return L::madd(w2, F(t.d2[k]), L::madd(w1, F(t.d1[k]), F(t.v0[k])));
-                };
                 const unsigned bits = L::bits(mask);
-                const int covered = __builtin_popcount(bits);
-                written += uint64_t(covered);
+                written += uint64_t(__builtin_popcount(bits));
+                uint8_t& pendingBits = pending.stamp[&st - tile.stamps];
                 if constexpr (Mode == FragMode::Phong) {
-                    using Q = FragmentQueue<L>;
-                    if (queue.fragments + W > Q::kCapacity) lightQueued<L, Perspective>(queue);
-                    // The barycentrics packed (two permutes, not one per varying).
-                    const auto pack = L::compressing(bits);
-                    const F p1 = L::permute(b1, pack), p2 = L::permute(b2, pack);
-                    const auto put = [&](int k) {
-                        L::storeu(queue.v[k] + queue.fragments, varying(k, p1, p2));
-                    };
-                    for (int k : {kR, kG, kB, kA, kNx, kNy, kNz}) put(k);
-                    if constexpr (Perspective)
-                        for (int k : {kEx, kEy, kEz}) put(k);
-                    queue.stamp[queue.steps] = &st;
-                    queue.lane[queue.steps] = uint8_t(lane);
-                    queue.bits[queue.steps] = uint8_t(bits);
-                    ++queue.steps;
-                    queue.fragments += covered;
+                    // Deferred: the barycentrics and the triangle wait in the color planes.
+                    L::store(st.r + lane, L::select(mask, b1, L::load(st.r + lane)));
+                    L::store(st.g + lane, L::select(mask, b2, L::load(st.g + lane)));
+                    L::store(st.b + lane, L::select(mask, tag, L::load(st.b + lane)));
+                    pendingBits = uint8_t(pendingBits | (bits << lane));
                     continue;
                 }
-                L::store(st.r + lane, L::select(mask, varying(kR, b1, b2), L::load(st.r + lane)));
-                L::store(st.g + lane, L::select(mask, varying(kG, b1, b2), L::load(st.g + lane)));
-                L::store(st.b + lane, L::select(mask, varying(kB, b1, b2), L::load(st.b + lane)));
-                L::store(st.a + lane, L::select(mask, varying(kA, b1, b2), L::load(st.a + lane)));
+                pendingBits = uint8_t(pendingBits & ~(bits << lane));
+                auto varying = [&](int k) {
+                    return L::madd(b2, F(t.d2[k]), L::madd(b1, F(t.d1[k]), F(t.v0[k])));
+                };
+                L::store(st.r + lane, L::select(mask, varying(kR), L::load(st.r + lane)));
+                L::store(st.g + lane, L::select(mask, varying(kG), L::load(st.g + lane)));
+                L::store(st.b + lane, L::select(mask, varying(kB), L::load(st.b + lane)));
+                L::store(st.a + lane, L::select(mask, varying(kA), L::load(st.a + lane)));
             }
             for (int step = 0; step < steps; ++step) {
                 for (int e = 0; e < Edges; ++e) edgeAt[e][step] = edgeAt[e][step] + stride[e];
@@ -289,20 +290,73 @@ uint64_t drawTriangle(const TriSetup& t, const DrawStateK& ds, const TileJob& ti
 }
 
 template <class L, bool DepthTest, int Edges>
-uint64_t drawTriangleMode(const TriSetup& t, const DrawStateK& ds, const TileJob& tile,
-                          FragmentQueue<L>& queue) {
+uint64_t drawTriangleMode(const TriSetup& t, uint32_t index, const DrawStateK& ds,
+                          const TileJob& tile, PendingBits& pending) {
     if (ds.mode == FragMode::Color)
-        return drawTriangle<L, DepthTest, FragMode::Color, false, Edges>(t, ds, tile, queue);
-    if (ds.perspective)
-        return drawTriangle<L, DepthTest, FragMode::Phong, true, Edges>(t, ds, tile, queue);
-    return drawTriangle<L, DepthTest, FragMode::Phong, false, Edges>(t, ds, tile, queue);
+        return drawTriangle<L, DepthTest, FragMode::Color, Edges>(t, index, tile, pending);
+    return drawTriangle<L, DepthTest, FragMode::Phong, Edges>(t, index, tile, pending);
 }
 
 template <class L, int Edges>
-uint64_t drawTriangleState(const TriSetup& t, const DrawStateK& ds, const TileJob& tile,
-                           FragmentQueue<L>& queue) {
-    return ds.depthTest ? drawTriangleMode<L, true, Edges>(t, ds, tile, queue)
-                        : drawTriangleMode<L, false, Edges>(t, ds, tile, queue);
+uint64_t drawTriangleState(const TriSetup& t, uint32_t index, const DrawStateK& ds,
+                           const TileJob& tile, PendingBits& pending) {
+    return ds.depthTest ? drawTriangleMode<L, true, Edges>(t, index, ds, tile, pending)
+                        : drawTriangleMode<L, false, Edges>(t, index, ds, tile, pending);
+}
+
+// Lights the tile's pending Phong fragments (see the top of this file). Per step, the pending
+// lanes of one triangle at a time: their barycentrics packed, their varyings interpolated into
+// the queue (per lane the same operations as a Color fragment's).
+// Returns the fragments lit.
+template <class L> uint64_t resolveDeferred(const TileJob& tile, const PendingBits& pending) {
+    using F = typename L::F;
+    using I = typename L::I;
+    using Q = FragmentQueue<L>;
+    constexpr int W = L::size;
+    constexpr unsigned stepLanes = (1u << W) - 1;
+    Q queue;
+    uint64_t lit = 0;
+    for (int s = 0; s < limits::kStampsPerTile; ++s) {
+        const unsigned stampBits = pending.stamp[s];
+        if (stampBits == 0) continue;
+        lit += unsigned(__builtin_popcount(stampBits));
+        StampData& st = tile.stamps[s];
+        for (int lane = 0; lane < limits::kStampSize; lane += W) {
+            unsigned left = (stampBits >> lane) & stepLanes;
+            if (left == 0) continue;
+            const I tags = L::asInt(L::load(st.b + lane));
+            const F b1 = L::load(st.r + lane), b2 = L::load(st.g + lane);
+            do {
+                const auto index = __builtin_bit_cast(int32_t, st.b[lane + __builtin_ctz(left)]);
+                const unsigned bits = left & L::bits(L::equal(tags, I(index)));
+                left &= ~bits;
+                const TriSetup& t = *tile.tris[index];
+                const DrawStateK& ds = tile.states[t.state];
+                if (queue.state != &ds) {
+                    lightQueued<L>(queue);
+                    queue.state = &ds;
+                }
+                if (queue.fragments + W > Q::kCapacity) lightQueued<L>(queue);
+                // The barycentrics packed (two permutes, not one per varying).
+                const auto pack = L::compressing(bits);
+                const F p1 = L::permute(b1, pack), p2 = L::permute(b2, pack);
+                const auto put = [&](int k) {
+                    L::storeu(queue.v[k] + queue.fragments,
+                              L::madd(p2, F(t.d2[k]), L::madd(p1, F(t.d1[k]), F(t.v0[k]))));
+                };
+                for (int k : {kR, kG, kB, kA, kNx, kNy, kNz}) put(k);
+                if (ds.perspective)
+                    for (int k : {kEx, kEy, kEz}) put(k);
+                queue.stamp[queue.steps] = &st;
+                queue.lane[queue.steps] = uint8_t(lane);
+                queue.bits[queue.steps] = uint8_t(bits);
+                ++queue.steps;
+                queue.fragments += __builtin_popcount(bits);
+            } while (left != 0);
+        }
+    }
+    lightQueued<L>(queue);
+    return lit;
 }
 
 // Writes the clear values into the tile's lazy planes, in whole vectors.
@@ -323,7 +377,7 @@ template <class L> void fillLazyPlanes(const TileJob& tile) {
         }
 }
 
-template <class L> uint64_t renderTileKernel(const TileJob& tile) {
+template <class L> FragmentCounts renderTileKernel(const TileJob& tile) {
     // A tile's triangles are a sparse, ascending subset of the frame's: each one's record
     // (several cache lines) would be a miss to memory where small triangles are many, so the
     // records a few triangles ahead are fetched while this one is drawn.
@@ -335,20 +389,19 @@ template <class L> uint64_t renderTileKernel(const TileJob& tile) {
     };
     for (size_t i = 0; i < kAhead && i < tile.count; ++i) prefetch(i);
     if (tile.lazy) fillLazyPlanes<L>(tile);
-    FragmentQueue<L> queue;
-    uint64_t written = 0;
+    PendingBits pending{};
+    bool anyPhong = false;
+    FragmentCounts counts;
     const bool borders = tile.frameW % limits::kStampW != 0 || tile.frameH % limits::kStampH != 0;
     for (size_t i = 0; i < tile.count; ++i) {
         if (i + kAhead < tile.count) prefetch(i + kAhead);
         const TriSetup& t = *tile.tris[i];
         const DrawStateK& ds = tile.states[t.state];
-        if (queue.state != &ds) {
-            lightQueued<L>(queue);
-            queue.state = &ds;
-        }
-        written += borders ? drawTriangleState<L, kRasterEdges>(t, ds, tile, queue)
-                           : drawTriangleState<L, 3>(t, ds, tile, queue);
+        anyPhong |= ds.mode == FragMode::Phong;
+        const auto index = uint32_t(i);
+        counts.written += borders ? drawTriangleState<L, kRasterEdges>(t, index, ds, tile, pending)
+                                  : drawTriangleState<L, 3>(t, index, ds, tile, pending);
     }
-    lightQueued<L>(queue);
-    return written;
+    if (anyPhong) counts.lit = resolveDeferred<L>(tile, pending);
+    return counts;
 }

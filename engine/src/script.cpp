@@ -460,6 +460,7 @@ class Runner {
             report.height = image.height();
             report.triangles = stats.triangles;
             report.fragments = stats.fragments;
+            report.lit = stats.lit;
             host_.save(image, report.image);
         });
         for (int r = 0; r < options_.repeat; ++r) {

@@ -59,6 +59,10 @@ struct Options {
 struct FrameStats {
     uint64_t triangles = 0; // triangles submitted (before clipping) since resetStats()
     uint64_t fragments = 0; // fragments written (covered, in the frame, passing the depth test)
+    // Fragments lit one by one (Phong shading). Lighting waits until a fragment can no longer be
+    // overwritten, so the fragments that later ones hide are written but never lit: for opaque
+    // draws between two finishes, at most one per pixel.
+    uint64_t lit = 0;
 };
 
 class Gz {
