@@ -43,6 +43,14 @@ inline typename L::F planeAt(const Plane& p, typename L::F row, typename L::F fx
     return L::madd(F(p.dx), fx, row);
 }
 
+// Varying k at barycentrics (b1, b2): v0 + b1 (v1 - v0) + b2 (v2 - v0), the same operations
+// wherever a fragment's varyings are interpolated.
+template <class L>
+inline typename L::F interpolate(const TriSetup& t, int k, typename L::F b1, typename L::F b2) {
+    using F = typename L::F;
+    return L::madd(b2, F(t.d2[k]), L::madd(b1, F(t.d1[k]), F(t.v0[k])));
+}
+
 // Pending Phong fragments between their varyings and the lighting. The pending lanes of a step
 // that belong to one triangle are packed here (small triangles cover few lanes of a stamp: on
 // 5-pixel triangles 38% of a step's lanes were covered), so the lighting runs on full vectors;
@@ -272,13 +280,14 @@ uint64_t drawTriangle(const TriSetup& t, uint32_t index, const TileJob& tile,
                     continue;
                 }
                 pendingBits = uint8_t(pendingBits & ~(bits << lane));
-                auto varying = [&](int k) {
-                    return L::madd(b2, F(t.d2[k]), L::madd(b1, F(t.d1[k]), F(t.v0[k])));
+                const auto put = [&](float* plane, int k) {
+                    const F value = interpolate<L>(t, k, b1, b2);
+                    L::store(plane + lane, L::select(mask, value, L::load(plane + lane)));
                 };
-                L::store(st.r + lane, L::select(mask, varying(kR), L::load(st.r + lane)));
-                L::store(st.g + lane, L::select(mask, varying(kG), L::load(st.g + lane)));
-                L::store(st.b + lane, L::select(mask, varying(kB), L::load(st.b + lane)));
-                L::store(st.a + lane, L::select(mask, varying(kA), L::load(st.a + lane)));
+                put(st.r, kR);
+                put(st.g, kG);
+                put(st.b, kB);
+                put(st.a, kA);
             }
             for (int step = 0; step < steps; ++step) {
                 for (int e = 0; e < Edges; ++e) edgeAt[e][step] = edgeAt[e][step] + stride[e];
@@ -304,9 +313,26 @@ uint64_t drawTriangleState(const TriSetup& t, uint32_t index, const DrawStateK& 
                         : drawTriangleMode<L, false, Edges>(t, index, ds, tile, pending);
 }
 
+// A step whose lanes are all one triangle's pending fragments, lit in place (no packing).
+template <class L, bool Perspective>
+void lightStep(const TriSetup& t, const ShadeParams& sp, StampData& st, int lane, typename L::F b1,
+               typename L::F b2) {
+    using F = typename L::F;
+    const auto field = [&](int k) { return interpolate<L>(t, k, b1, b2); };
+    F r = field(kR), g = field(kG), b = field(kB);
+    F ex(0.f), ey(0.f), ez(0.f);
+    if constexpr (Perspective) ex = field(kEx), ey = field(kEy), ez = field(kEz);
+    shadeFragment<L, Perspective>(sp, field(kNx), field(kNy), field(kNz), ex, ey, ez, r, g, b);
+    L::store(st.r + lane, r);
+    L::store(st.g + lane, g);
+    L::store(st.b + lane, b);
+    L::store(st.a + lane, field(kA));
+}
+
 // Lights the tile's pending Phong fragments (see the top of this file). Per step, the pending
-// lanes of one triangle at a time: their barycentrics packed, their varyings interpolated into
-// the queue (per lane the same operations as a Color fragment's).
+// lanes of one triangle at a time: lit in place when they are the whole step, else their
+// barycentrics packed and their varyings interpolated into the queue (per lane the same
+// operations either way, and as a Color fragment's).
 // Returns the fragments lit.
 template <class L> uint64_t resolveDeferred(const TileJob& tile, const PendingBits& pending) {
     using F = typename L::F;
@@ -332,6 +358,13 @@ template <class L> uint64_t resolveDeferred(const TileJob& tile, const PendingBi
                 left &= ~bits;
                 const TriSetup& t = *tile.tris[index];
                 const DrawStateK& ds = tile.states[t.state];
+                if (bits == stepLanes) {
+                    if (ds.perspective)
+                        lightStep<L, true>(t, ds.shade, st, lane, b1, b2);
+                    else
+                        lightStep<L, false>(t, ds.shade, st, lane, b1, b2);
+                    break;
+                }
                 if (queue.state != &ds) {
                     lightQueued<L>(queue);
                     queue.state = &ds;
@@ -341,8 +374,7 @@ template <class L> uint64_t resolveDeferred(const TileJob& tile, const PendingBi
                 const auto pack = L::compressing(bits);
                 const F p1 = L::permute(b1, pack), p2 = L::permute(b2, pack);
                 const auto put = [&](int k) {
-                    L::storeu(queue.v[k] + queue.fragments,
-                              L::madd(p2, F(t.d2[k]), L::madd(p1, F(t.d1[k]), F(t.v0[k]))));
+                    L::storeu(queue.v[k] + queue.fragments, interpolate<L>(t, k, p1, p2));
                 };
                 for (int k : {kR, kG, kB, kA, kNx, kNy, kNz}) put(k);
                 if (ds.perspective)
