@@ -55,13 +55,15 @@ endif()
 # gz::<isa>, so no inline function built with -mavx2 can be merged with its baseline twin.
 add_library(gz_kernels_avx2 OBJECT engine/src/kernels_avx2.cpp)
 add_library(gz_kernels_sse2 OBJECT engine/src/kernels_sse2.cpp)
-foreach(k gz_kernels_avx2 gz_kernels_sse2)
+add_library(gz_kernels_avx512 OBJECT engine/src/kernels_avx512.cpp)
+foreach(k gz_kernels_avx2 gz_kernels_sse2 gz_kernels_avx512)
     target_include_directories(${k} PRIVATE ${PROJECT_SOURCE_DIR} engine/include engine/src)
     target_link_libraries(${k} PRIVATE gz_options xsimd)
     set_target_properties(${k} PROPERTIES POSITION_INDEPENDENT_CODE ON)
 endforeach()
 if(NOT GZ_NATIVE)
     target_compile_options(gz_kernels_avx2 PRIVATE -mavx2 -mfma)
+    target_compile_options(gz_kernels_avx512 PRIVATE -mavx2 -mfma -mavx512f)
 endif()
 
 # --- The engine (no image or mesh-file I/O: unit tests link only this) -------------------------
@@ -76,7 +78,8 @@ add_library(gz_engine STATIC
     engine/src/setup.cpp
     engine/src/tris.cpp
     $<TARGET_OBJECTS:gz_kernels_avx2>
-    $<TARGET_OBJECTS:gz_kernels_sse2>)
+    $<TARGET_OBJECTS:gz_kernels_sse2>
+    $<TARGET_OBJECTS:gz_kernels_avx512>)
 # Only the public headers are part of the interface; engine/src and the repository root (simd/)
 # stay private, so they never show up in the installed target.
 target_include_directories(gz_engine

@@ -1,11 +1,16 @@
 // simd/lanes.h — the lane vocabulary the kernels are written in, at two widths.
 //
 // Include this only from a kernels_<isa>.cpp, after defining
-//   GZ_ISA      the namespace to build in (avx2 or sse2), and
-//   GZ_ISA_FMA  1 when the ISA has fused multiply-add.
+//   GZ_ISA         the namespace to build in (avx2, sse2 or avx512),
+//   GZ_ISA_FMA     1 when the ISA has fused multiply-add, and
+//   GZ_ISA_AVX512  1 for the AVX-512 build (kernels_avx512.cpp: lighting only).
 // It defines, in namespace gz::GZ_ISA:
-//   Wide    xsimd lanes: 8 floats under AVX2+FMA, 4 under the SSE2 baseline;
-//   Scalar  1 lane: float, int32_t, bool.
+//   Wide    xsimd lanes: 8 floats under AVX2+FMA, 4 under the SSE2 baseline (not in the
+//           AVX-512 build: its xsimd AVX2 instantiations would be built with other flags
+//           than the AVX2 build's, and the linker keeps one copy of each);
+//   Wide16  (AVX-512 build only) 16 floats, for the loops that light packed fragments;
+//   Scalar  1 lane: float, int32_t, bool. In the AVX-512 build its reciprocal estimates are
+//           the 14-bit ones of AVX-512, as Wide16's.
 // Both expose the same names with the same semantics, operation for operation, so a kernel
 // template instantiated with either computes bit-identical results per lane. In particular
 // madd(a, b, c) (and nmadd, msub) is one fused multiply-add at both widths when GZ_ISA_FMA, and
@@ -58,6 +63,7 @@ constexpr PermTable makePermTable() {
 }
 alignas(64) inline constexpr PermTable kPermTable = makePermTable();
 
+#if !GZ_ISA_AVX512
 struct Wide {
 #if GZ_ISA_FMA
     using Arch = xsimd::fma3<xsimd::avx2>;
@@ -190,6 +196,43 @@ struct Wide {
     static Perm compressing(unsigned b) { return perm(kPermTable.compress[b]); }
     static Perm expanding(unsigned b) { return perm(kPermTable.expand[b]); }
 };
+#else
+// 16 lanes of AVX-512F, with the names and semantics of Wide that the lighting uses. The
+// arithmetic is written with the intrinsics (xsimd 8.1's AVX-512 rsqrt does not compile);
+// comparisons and bitwise operators are xsimd's.
+struct Wide16 {
+    using Arch = xsimd::avx512f;
+    using F = xsimd::batch<float, Arch>;
+    using I = xsimd::batch<int32_t, Arch>;
+    using M = xsimd::batch_bool<float, Arch>;
+    static constexpr int size = int(F::size);
+
+    static F load(const float* p) { return F::load_aligned(p); }
+    static F loadu(const float* p) { return F::load_unaligned(p); }
+    static void store(float* p, F v) { v.store_aligned(p); }
+    static void storeu(float* p, F v) { v.store_unaligned(p); }
+
+    static F madd(F a, F b, F c) { return F(_mm512_fmadd_ps(a, b, c)); }
+    static F nmadd(F a, F b, F c) { return F(_mm512_fnmadd_ps(a, b, c)); }
+    static F msub(F a, F b, F c) { return F(_mm512_fmsub_ps(a, b, c)); }
+    static F min(F a, F b) { return F(_mm512_min_ps(a, b)); } // b when unordered, as SSE
+    static F max(F a, F b) { return F(_mm512_max_ps(a, b)); }
+    static F sqrt(F a) { return F(_mm512_sqrt_ps(a)); }
+    static F rcpEstimate(F a) { return F(_mm512_rcp14_ps(a)); }
+    static F rsqrtEstimate(F a) { return F(_mm512_rsqrt14_ps(a)); }
+    static F select(M m, F a, F b) { return F(_mm512_mask_blend_ps(__mmask16(m), b, a)); }
+
+    static F toFloat(I i) { return F(_mm512_cvtepi32_ps(i)); }
+    static I truncToInt(F f) { return I(_mm512_cvttps_epi32(f)); }
+    static F asFloat(I i) { return F(_mm512_castsi512_ps(i)); }
+    static I asInt(F f) { return I(_mm512_castps_si512(f)); }
+    static I shiftLeft(I i, int n) { return I(_mm512_slli_epi32(i, unsigned(n))); }
+
+    static unsigned bits(M m) { return unsigned(__mmask16(m)); }
+    static bool any(M m) { return bits(m) != 0; }
+    static int count(M m) { return __builtin_popcount(bits(m)); }
+};
+#endif
 
 struct Scalar {
     using F = float;
@@ -227,8 +270,17 @@ struct Scalar {
     static F min(F a, F b) { return a < b ? a : b; } // minss: b when unordered
     static F max(F a, F b) { return a > b ? a : b; } // maxss: b when unordered
     static F sqrt(F a) { return std::sqrt(a); }
+#if GZ_ISA_AVX512
+    static F rcpEstimate(F a) {
+        return _mm_cvtss_f32(_mm_rcp14_ss(_mm_setzero_ps(), _mm_set_ss(a)));
+    }
+    static F rsqrtEstimate(F a) {
+        return _mm_cvtss_f32(_mm_rsqrt14_ss(_mm_setzero_ps(), _mm_set_ss(a)));
+    }
+#else
     static F rcpEstimate(F a) { return _mm_cvtss_f32(_mm_rcp_ss(_mm_set_ss(a))); }
     static F rsqrtEstimate(F a) { return _mm_cvtss_f32(_mm_rsqrt_ss(_mm_set_ss(a))); }
+#endif
     static F select(M m, F a, F b) { return m ? a : b; }
     static M mnot(M m) { return !m; }
 

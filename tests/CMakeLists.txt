@@ -50,7 +50,11 @@ target_include_directories(gz_import_misbehave PRIVATE ${PROJECT_SOURCE_DIR}/eng
 target_link_libraries(gz_import_misbehave PRIVATE gz_engine gz_options)
 
 # Kernels that the scalar twin and the wide kernels must compute bit for bit live in the
-# kernel objects; this test keeps inline code of the AVX2 build from leaking out of gz::avx2.
-add_test(NAME odr_isolation
-    COMMAND ${CMAKE_COMMAND} -DNM=${CMAKE_NM} "-DOBJECTS=$<TARGET_OBJECTS:gz_kernels_avx2>"
-            -P ${CMAKE_CURRENT_SOURCE_DIR}/check_isa_symbols.cmake)
+# kernel objects; these tests keep inline code of the AVX2 and AVX-512 builds from leaking out
+# of gz::avx2 and gz::avx512.
+foreach(isa avx2 avx512)
+    add_test(NAME odr_isolation_${isa}
+        COMMAND ${CMAKE_COMMAND} -DNM=${CMAKE_NM} -DISA=${isa}
+                "-DOBJECTS=$<TARGET_OBJECTS:gz_kernels_${isa}>"
+                -P ${CMAKE_CURRENT_SOURCE_DIR}/check_isa_symbols.cmake)
+endforeach()

@@ -1,6 +1,6 @@
-# Fails if an object built with -mavx2 defines a weak (inline / template) symbol outside
-# namespace gz::avx2 or xsimd's AVX2 instantiations: the linker could pick that copy for code
-# that must run on any x86-64.
+# Fails if an object built with ISA flags (-DISA=avx2: -mavx2, -DISA=avx512: -mavx512f) defines
+# a weak (inline / template) symbol outside namespace gz::<ISA> or xsimd's instantiations for that
+# ISA: the linker could pick that copy for code that must run on a CPU without the ISA.
 execute_process(COMMAND ${NM} -C --defined-only ${OBJECTS} OUTPUT_VARIABLE syms RESULT_VARIABLE rc)
 if(NOT rc EQUAL 0)
     message(FATAL_ERROR "nm failed on ${OBJECTS}")
@@ -10,13 +10,13 @@ set(bad "")
 foreach(line IN LISTS lines)
     if(line MATCHES "^[0-9a-f]+ [WVu] (.*)$")
         set(sym "${CMAKE_MATCH_1}")
-        if(NOT sym MATCHES "gz::avx2::" AND NOT sym MATCHES "avx2" AND NOT sym MATCHES "^DW.ref")
+        if(NOT sym MATCHES "gz::${ISA}::" AND NOT sym MATCHES "${ISA}" AND NOT sym MATCHES "^DW.ref")
             list(APPEND bad "${sym}")
         endif()
     endif()
 endforeach()
 if(bad)
     list(JOIN bad "\n  " msg)
-    message(FATAL_ERROR "inline code built with -mavx2 outside gz::avx2:\n  ${msg}")
+    message(FATAL_ERROR "inline code built for ${ISA} outside gz::${ISA}:\n  ${msg}")
 endif()
-message(STATUS "ok: every weak symbol of the AVX2 kernels is ISA-namespaced")
+message(STATUS "ok: every weak symbol of the ${ISA} kernels is ISA-namespaced")

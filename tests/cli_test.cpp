@@ -221,8 +221,8 @@ TEST_F(Cli, RendersAndPrintsStats) {
         EXPECT_FALSE(stats.back().empty()) << "not a flat JSON object: " << line;
     }
     ASSERT_EQ(stats.size(), 2u) << r.out;
-    for (const char* key : {"image", "width", "height", "triangles", "fragments", "lit",
-                            "backend", "threads", "ms_best", "ms_median"}) {
+    for (const char* key : {"image", "width", "height", "triangles", "fragments", "lit", "backend",
+                            "threads", "ms_best", "ms_median"}) {
         EXPECT_EQ(stats[0].count(key), 1u) << key;
     }
     EXPECT_EQ(stats[0]["image"], (out / "a.png").string());

@@ -29,6 +29,8 @@ struct IsaKernels {
 std::vector<IsaKernels> isaLevels() {
     std::vector<IsaKernels> v{{"baseline", &sse2::wideKernels(), &sse2::scalarKernels()}};
     if (simd::cpuHasAvx2Fma()) v.push_back({"avx2", &avx2::wideKernels(), &avx2::scalarKernels()});
+    if (isaSupported(Isa::Avx512))
+        v.push_back({"avx512", &avx512::wideKernels(), &avx512::scalarKernels()});
     return v;
 }
 

@@ -36,7 +36,7 @@ namespace {
 
 // --- Variants: every backend at every ISA level ------------------------------------------------
 
-using test::cpuRunsAvx2;
+using test::cpuRuns;
 using test::kVariants;
 using test::Variant;
 using test::variantName;
@@ -252,8 +252,8 @@ int classify(const std::function<bool(double, double)>& inside, int px, int py, 
 class RasterTest : public testing::TestWithParam<Variant> {
   protected:
     void SetUp() override {
-        if (GetParam().isa == Isa::Avx2 && !cpuRunsAvx2())
-            GTEST_SKIP() << "this CPU does not run the AVX2+FMA kernels";
+        if (!cpuRuns(GetParam().isa))
+            GTEST_SKIP() << "this CPU does not run the " << isaName(GetParam().isa) << " kernels";
         gz_ = std::make_unique<Gz>(Options{GetParam().backend, GetParam().isa});
         ASSERT_EQ(gz_->isa(), GetParam().isa);
         ASSERT_EQ(gz_->backend(), GetParam().backend);

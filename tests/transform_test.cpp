@@ -211,7 +211,7 @@ TEST(Transform, PushPopLoadIdentity) {
 
 // --- Rendered: every backend at every ISA level ------------------------------------------------
 
-using test::cpuRunsAvx2;
+using test::cpuRuns;
 using test::kVariants;
 using test::Variant;
 using test::variantName;
@@ -221,8 +221,8 @@ constexpr int W = 37, H = 23;
 class TransformRender : public testing::TestWithParam<Variant> {
   protected:
     void SetUp() override {
-        if (GetParam().isa == Isa::Avx2 && !cpuRunsAvx2())
-            GTEST_SKIP() << "this CPU does not run the AVX2+FMA kernels";
+        if (!cpuRuns(GetParam().isa))
+            GTEST_SKIP() << "this CPU does not run the " << isaName(GetParam().isa) << " kernels";
         gz_ = std::make_unique<Gz>(Options{GetParam().backend, GetParam().isa});
         ASSERT_EQ(gz_->isa(), GetParam().isa);
         // Pixel space (see raster_test.cpp): orthographic(0, W, 0, H, -1, 1) with identity view

@@ -19,18 +19,14 @@ inline void PrintTo(const Variant& v, std::ostream* os) {
     *os << backendName(v.backend) << "/" << isaName(v.isa);
 }
 
-inline bool cpuRunsAvx2() {
-    static const bool yes = Gz(Options{Backend::Scalar, Isa::Auto, 1}).isa() == Isa::Avx2;
-    return yes;
-}
+inline bool cpuRuns(Isa isa) { return isaSupported(isa); }
 
 inline std::string variantName(const testing::TestParamInfo<Variant>& info) {
     return std::string(backendName(info.param.backend)) + "_" + isaName(info.param.isa);
 }
 
-inline const Variant kVariants[] = {{Backend::Simd, Isa::Avx2},
-                                    {Backend::Scalar, Isa::Avx2},
-                                    {Backend::Simd, Isa::Baseline},
-                                    {Backend::Scalar, Isa::Baseline}};
+inline const Variant kVariants[] = {
+    {Backend::Simd, Isa::Avx512}, {Backend::Scalar, Isa::Avx512}, {Backend::Simd, Isa::Avx2},
+    {Backend::Scalar, Isa::Avx2}, {Backend::Simd, Isa::Baseline}, {Backend::Scalar, Isa::Baseline}};
 
 } // namespace gz::test

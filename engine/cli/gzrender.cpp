@@ -23,7 +23,7 @@ namespace {
 
 constexpr const char* kUsage =
     "usage: gzrender SCRIPT [--backend simd|scalar] [--threads N] [--out-dir DIR] [--repeat N] "
-    "[--stats] [--quiet] [--isa auto|avx2|baseline]\n";
+    "[--stats] [--quiet] [--isa auto|avx512|avx2|baseline]\n";
 
 constexpr const char* kHelp =
     "Renders a Gz scene script; each `save` in it writes an image.\n"
@@ -35,7 +35,8 @@ constexpr const char* kHelp =
     "  --stats                   print one JSON object per saved image to stdout\n"
     "  --quiet                   no progress on stderr (shown only when stderr is a terminal,\n"
     "                            for scripts with several saves or with --repeat)\n"
-    "  --isa auto|avx2|baseline  the kernels' instruction set (default: the best this CPU runs)\n"
+    "  --isa auto|avx512|avx2|baseline\n"
+    "                            the kernels' instruction set (default: the best this CPU runs)\n"
     "  --help                    this text\n"
     "\n"
     "Exit status: 0 success, 1 bad input or I/O error, 2 usage error.\n";
@@ -120,12 +121,14 @@ Cli parseArgs(int argc, char** argv) {
             const std::string& v = takeValue();
             if (v == "auto")
                 cli.gz.isa = gz::Isa::Auto;
+            else if (v == "avx512")
+                cli.gz.isa = gz::Isa::Avx512;
             else if (v == "avx2")
                 cli.gz.isa = gz::Isa::Avx2;
             else if (v == "baseline")
                 cli.gz.isa = gz::Isa::Baseline;
             else
-                throw UsageError("--isa expects auto, avx2 or baseline, found '" + v + "'");
+                throw UsageError("--isa expects auto, avx512, avx2 or baseline, found '" + v + "'");
         } else if (arg == "--threads") {
             cli.gz.threads = parseInt(arg, takeValue(), 0, 1024);
         } else if (arg == "--repeat") {

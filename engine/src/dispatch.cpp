@@ -27,14 +27,30 @@ ShadeParams::ShadeParams(const LightK* lights_, int lightCount_, float kA_, floa
     termClamp = !nonNegative ? TermClamp::Both : belowOne ? TermClamp::None : TermClamp::Upper;
 }
 
+bool isaSupported(Isa isa) {
+    switch (isa) {
+    case Isa::Avx512:
+        return simd::cpuHasAvx2Fma() && simd::cpuHasAvx512();
+    case Isa::Avx2:
+        return simd::cpuHasAvx2Fma();
+    default:
+        return true;
+    }
+}
+
 Isa resolveIsa(Isa requested) {
     if (requested != Isa::Auto) return requested;
-    return simd::cpuHasAvx2Fma() ? Isa::Avx2 : Isa::Baseline;
+    for (Isa isa : {Isa::Avx512, Isa::Avx2}) // best first
+        if (isaSupported(isa)) return isa;
+    return Isa::Baseline;
 }
 
 const Kernels& kernelsFor(Isa isa, Backend backend) {
     bool wide = backend == Backend::Simd;
     switch (resolveIsa(isa)) {
+    case Isa::Avx512:
+        if (!isaSupported(Isa::Avx512)) throw Error("this CPU cannot run the AVX-512 kernels");
+        return wide ? avx512::wideKernels() : avx512::scalarKernels();
     case Isa::Avx2:
         if (!simd::cpuHasAvx2Fma()) throw Error("this CPU cannot run the AVX2+FMA kernels");
         return wide ? avx2::wideKernels() : avx2::scalarKernels();
@@ -51,6 +67,8 @@ const char* isaName(Isa isa) {
         return "avx2";
     case Isa::Baseline:
         return "baseline";
+    case Isa::Avx512:
+        return "avx512";
     default:
         return "auto";
     }

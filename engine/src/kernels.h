@@ -121,6 +121,16 @@ struct TileJob {
     float clearRgba[4], clearDepth; // with these values
 };
 
+// Whole stamps (raster.inl: all 8 pixels pending Phong fragments, each stamp's of one triangle)
+// of one draw state, lit in place: a stamp's r and g planes hold the barycentrics b1, b2.
+struct StampLightJob {
+    StampData* const* stamps;
+    const TriSetup* const* tris; // per stamp
+    size_t count;
+    const ShadeParams* params;
+    bool perspective;
+};
+
 // The embedding API's job (gz/shade.h): shade `count` fragments held in SoA arrays.
 struct ShadeJob {
     const float *nx, *ny, *nz, *px, *py, *pz, *r, *g, *b;
@@ -161,7 +171,8 @@ struct Kernels {
     SetupDone (*setup)(const SetupJob&); // null: setup.cpp's scalar code does every triangle
 };
 
-// The resolved ISA for a request (Auto: AVX2+FMA where the CPU has it, else the baseline).
+// The resolved ISA for a request (Auto: AVX-512, else AVX2+FMA, where the CPU has it, else the
+// baseline).
 Isa resolveIsa(Isa requested);
 // The kernels of a resolved ISA at the backend's width. Throws gz::Error for AVX2 on a CPU
 // without it.
@@ -175,5 +186,15 @@ namespace sse2 {
 const Kernels& wideKernels();
 const Kernels& scalarKernels();
 } // namespace sse2
+namespace avx512 {
+// kernels_avx512.cpp: the embedding API's lighting kernel in 16 lanes, and its scalar twin;
+// whole stamps lit in place, two per vector.
+void shadeWide(const ShadeJob& job);
+void shadeScalar(const ShadeJob& job);
+void lightStamps(const StampLightJob& job);
+// The AVX-512 level (kernels_avx2.cpp): the AVX2 kernels, Phong fragments lit by the above.
+const Kernels& wideKernels();
+const Kernels& scalarKernels();
+} // namespace avx512
 
 } // namespace gz

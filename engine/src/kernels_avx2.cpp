@@ -1,5 +1,14 @@
 // The kernels for AVX2 + FMA, 8 lanes (and their scalar twin, built with the same flags).
-// The only source built with -mavx2 -mfma.
+// The only source built with -mavx2 -mfma alone.
 #define GZ_ISA avx2
 #define GZ_ISA_FMA 1
 #include "kernels_isa.inl"
+
+// The AVX-512 level: these kernels, with the Phong fragments lit by kernels_avx512.cpp (16
+// lanes, whole stamps two at a time in place; its scalar twin for the scalar backend).
+namespace gz::avx512 {
+const Kernels& wideKernels() {
+    return avx2::kernelTable<avx2::Wide, &avx2::setupKernel, &shadeWide, &lightStamps>();
+}
+const Kernels& scalarKernels() { return avx2::kernelTable<avx2::Scalar, nullptr, &shadeScalar>(); }
+} // namespace gz::avx512

@@ -16,8 +16,13 @@ namespace gz::GZ_ISA {
 #include "setup.inl"
 #endif
 
-template <class L, SetupDone (*Setup)(const SetupJob&)> const Kernels& kernelTable() {
-    static const Kernels table{&vertexKernel<L>, &renderTileKernel<L>, &shadeKernel<L>, Setup};
+// Shade (and Stamps): null to light Phong fragments in L's lanes, else the lighting kernels of
+// another build.
+template <class L, SetupDone (*Setup)(const SetupJob&), ShadeFn Shade = nullptr,
+          StampFn Stamps = nullptr>
+const Kernels& kernelTable() {
+    static const Kernels table{&vertexKernel<L>, &renderTileKernel<L, Shade, Stamps>,
+                               Shade ? Shade : &shadeKernel<L>, Setup};
     return table;
 }
 

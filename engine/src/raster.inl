@@ -58,10 +58,11 @@ inline typename L::F interpolate(const TriSetup& t, int k, typename L::F b1, typ
 // the queue is full or the next fragment has another state (every pixel has one pending
 // fragment at most, so the order of lighting does not matter).
 template <class L> struct FragmentQueue {
-    static constexpr int kCapacity = 256; // fragments, a multiple of L::size
-    static_assert(kCapacity % L::size == 0, "whole vectors: the lighting loads are aligned");
+    static constexpr int kCapacity = 256; // fragments, a multiple of every lighting width
+    static constexpr int kPad = 16;       // the widest lighting vector (Wide16)
+    static_assert(kCapacity % kPad == 0 && kPad % L::size == 0, "whole vectors, aligned loads");
     // Per varying, the packed fragments and room for one vector past the last one.
-    alignas(64) float v[kVaryings][kCapacity + L::size];
+    alignas(64) float v[kVaryings][kCapacity + kPad];
     // Per queued step: its stamp, its first lane there and its covered lanes.
     StampData* stamp[kCapacity];
     uint8_t lane[kCapacity], bits[kCapacity];
@@ -69,11 +70,31 @@ template <class L> struct FragmentQueue {
     int fragments = 0, steps = 0;
 };
 
-template <class L, bool Perspective> void lightQueued(FragmentQueue<L>& q) {
+// Who lights the queue: null for this build's own lanes L, else another build's lighting
+// kernel (the embedding API's, gz/shade.h), called on the queue's arrays: the AVX-512 level
+// renders with the AVX2 raster and lights with kernels_avx512.cpp's 16 lanes.
+using ShadeFn = void (*)(const ShadeJob&);
+// And for whole stamps, lit in place (null: this build's own lanes, or the queue).
+using StampFn = void (*)(const StampLightJob&);
+
+// Whole stamps waiting for a StampFn, of one draw state.
+struct StampList {
+    static constexpr int kCapacity = 64;
+    StampData* stamps[kCapacity];
+    const TriSetup* tris[kCapacity];
+    const DrawStateK* state = nullptr;
+    int count = 0;
+
+    void flush(StampFn light) {
+        if (count == 0) return;
+        light(StampLightJob{stamps, tris, size_t(count), &state->shade, state->perspective});
+        count = 0;
+    }
+};
+
+template <class L, bool Perspective> void lightInLanes(FragmentQueue<L>& q) {
     using F = typename L::F;
     const ShadeParams& sp = q.state->shade;
-    // The last vector's lanes past the last fragment are lit too, and dropped: zeros there.
-    for (int k = 0; k < kVaryings; ++k) L::storeu(q.v[k] + q.fragments, F(0.f));
     for (int i = 0; i < q.fragments; i += L::size) {
         const auto field = [&](int k) { return L::load(q.v[k] + i); };
         F r = field(kR), g = field(kG), bl = field(kB);
@@ -83,6 +104,28 @@ template <class L, bool Perspective> void lightQueued(FragmentQueue<L>& q) {
         L::store(q.v[kR] + i, r);
         L::store(q.v[kG] + i, g);
         L::store(q.v[kB] + i, bl);
+    }
+}
+
+// Lights the queued fragments and spreads them back to their stamps.
+template <class L, ShadeFn Shade> void lightQueued(FragmentQueue<L>& q) {
+    using F = typename L::F;
+    using Q = FragmentQueue<L>;
+    if (q.steps == 0) return;
+    // The last vector's lanes past the last fragment are lit too, and dropped: zeros there.
+    const int whole = (q.fragments + Q::kPad - 1) / Q::kPad * Q::kPad;
+    for (int k = 0; k < kVaryings; ++k)
+        for (int i = q.fragments; i < whole; i += L::size) L::storeu(q.v[k] + i, F(0.f));
+    if constexpr (Shade == nullptr) {
+        if (q.state->perspective)
+            lightInLanes<L, true>(q);
+        else
+            lightInLanes<L, false>(q);
+    } else {
+        const ShadeJob job{q.v[kNx], q.v[kNy], q.v[kNz],      q.v[kEx],       q.v[kEy],
+                           q.v[kEz], q.v[kR],  q.v[kG],       q.v[kB],        q.v[kR],
+                           q.v[kG],  q.v[kB],  size_t(whole), q.state->shade, q.state->perspective};
+        Shade(job);
     }
     for (int step = 0, at = 0; step < q.steps; ++step) {
         const unsigned bits = q.bits[step];
@@ -102,14 +145,6 @@ template <class L, bool Perspective> void lightQueued(FragmentQueue<L>& q) {
     }
     q.fragments = 0;
     q.steps = 0;
-}
-
-template <class L> void lightQueued(FragmentQueue<L>& q) {
-    if (q.steps == 0) return;
-    if (q.state->perspective)
-        lightQueued<L, true>(q);
-    else
-        lightQueued<L, false>(q);
 }
 
 // The pending bits of a tile's pixels: per stamp, bit j for lane j.
@@ -330,17 +365,20 @@ void lightStep(const TriSetup& t, const ShadeParams& sp, StampData& st, int lane
 }
 
 // Lights the tile's pending Phong fragments (see the top of this file). Per step, the pending
-// lanes of one triangle at a time: lit in place when they are the whole step, else their
-// barycentrics packed and their varyings interpolated into the queue (per lane the same
-// operations either way, and as a Color fragment's).
+// lanes of one triangle at a time: lit in place when they are the whole step (here, or by
+// Stamps), else their barycentrics packed and their varyings interpolated into the queue (per
+// lane the same operations either way, and as a Color fragment's).
 // Returns the fragments lit.
-template <class L> uint64_t resolveDeferred(const TileJob& tile, const PendingBits& pending) {
+template <class L, ShadeFn Shade, StampFn Stamps>
+uint64_t resolveDeferred(const TileJob& tile, const PendingBits& pending) {
     using F = typename L::F;
     using I = typename L::I;
     using Q = FragmentQueue<L>;
     constexpr int W = L::size;
     constexpr unsigned stepLanes = (1u << W) - 1;
+    static_assert(Stamps == nullptr || W == limits::kStampSize, "Stamps takes whole stamps");
     Q queue;
+    StampList list;
     uint64_t lit = 0;
     for (int s = 0; s < limits::kStampsPerTile; ++s) {
         const unsigned stampBits = pending.stamp[s];
@@ -358,18 +396,29 @@ template <class L> uint64_t resolveDeferred(const TileJob& tile, const PendingBi
                 left &= ~bits;
                 const TriSetup& t = *tile.tris[index];
                 const DrawStateK& ds = tile.states[t.state];
-                if (bits == stepLanes) {
-                    if (ds.perspective)
-                        lightStep<L, true>(t, ds.shade, st, lane, b1, b2);
-                    else
-                        lightStep<L, false>(t, ds.shade, st, lane, b1, b2);
-                    break;
-                }
+                if constexpr (Stamps != nullptr)
+                    if (bits == stepLanes) {
+                        if (list.state != &ds || list.count == StampList::kCapacity) {
+                            list.flush(Stamps);
+                            list.state = &ds;
+                        }
+                        list.stamps[list.count] = &st;
+                        list.tris[list.count++] = &t;
+                        break;
+                    }
+                if constexpr (Shade == nullptr)
+                    if (bits == stepLanes) {
+                        if (ds.perspective)
+                            lightStep<L, true>(t, ds.shade, st, lane, b1, b2);
+                        else
+                            lightStep<L, false>(t, ds.shade, st, lane, b1, b2);
+                        break;
+                    }
                 if (queue.state != &ds) {
-                    lightQueued<L>(queue);
+                    lightQueued<L, Shade>(queue);
                     queue.state = &ds;
                 }
-                if (queue.fragments + W > Q::kCapacity) lightQueued<L>(queue);
+                if (queue.fragments + W > Q::kCapacity) lightQueued<L, Shade>(queue);
                 // The barycentrics packed (two permutes, not one per varying).
                 const auto pack = L::compressing(bits);
                 const F p1 = L::permute(b1, pack), p2 = L::permute(b2, pack);
@@ -387,7 +436,8 @@ template <class L> uint64_t resolveDeferred(const TileJob& tile, const PendingBi
             } while (left != 0);
         }
     }
-    lightQueued<L>(queue);
+    lightQueued<L, Shade>(queue);
+    if constexpr (Stamps != nullptr) list.flush(Stamps);
     return lit;
 }
 
@@ -409,7 +459,8 @@ template <class L> void fillLazyPlanes(const TileJob& tile) {
         }
 }
 
-template <class L> FragmentCounts renderTileKernel(const TileJob& tile) {
+template <class L, ShadeFn Shade, StampFn Stamps>
+FragmentCounts renderTileKernel(const TileJob& tile) {
     // A tile's triangles are a sparse, ascending subset of the frame's: each one's record
     // (several cache lines) would be a miss to memory where small triangles are many, so the
     // records a few triangles ahead are fetched while this one is drawn.
@@ -434,6 +485,6 @@ template <class L> FragmentCounts renderTileKernel(const TileJob& tile) {
         counts.written += borders ? drawTriangleState<L, kRasterEdges>(t, index, ds, tile, pending)
                                   : drawTriangleState<L, 3>(t, index, ds, tile, pending);
     }
-    if (anyPhong) counts.lit = resolveDeferred<L>(tile, pending);
+    if (anyPhong) counts.lit = resolveDeferred<L, Shade, Stamps>(tile, pending);
     return counts;
 }

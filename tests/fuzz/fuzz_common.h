@@ -118,9 +118,8 @@ inline void checkSame(const Outcome& wide, const Outcome& scalar, const char* is
 // agreed on ("" for none).
 template <class Render> std::string checkBackendsAgree(Render&& render) {
     std::string error;
-    const gz::Isa best = gz::Gz(gz::Options{gz::Backend::Scalar, gz::Isa::Auto, 1}).isa();
-    for (const gz::Isa isa : {gz::Isa::Baseline, gz::Isa::Avx2}) {
-        if (isa == gz::Isa::Avx2 && best != gz::Isa::Avx2) continue;
+    for (const gz::Isa isa : {gz::Isa::Baseline, gz::Isa::Avx2, gz::Isa::Avx512}) {
+        if (!gz::isaSupported(isa)) continue;
         const Outcome wide = renderOn(gz::Options{gz::Backend::Simd, isa, 0}, render);
         const Outcome scalar = renderOn(gz::Options{gz::Backend::Scalar, isa, 1}, render);
         checkSame(wide, scalar, gz::isaName(isa));
