@@ -9,15 +9,19 @@ micro_path, frames_path, md_path, dat_path = sys.argv[1:5]
 micro = json.load(open(micro_path))
 frames = [json.loads(line) for line in open(frames_path) if line.strip()]
 
-# The derived compute bound of the 8-lane Phong kernel (bench/README.md): vector ALU
-# instructions per 8-fragment step, 51 + 33 per light when x^s is by multiplies (s = 3) and
-# 51 + 76 per light by exp2(s log2 x) (s = 2.5), through two pipes at 3.4 GHz.
+# The derived compute bounds of the Phong kernels (bench/README.md): vector ALU instructions
+# per step (8 fragments under AVX2, 16 under AVX-512) and per light, x^s by multiplies (s = 3)
+# or by exp2(s log2 x) (s = 2.5), through two FMA pipes (256 or 512 bits wide) at 3.4 GHz.
 GHZ, PIPES = 3.4, 2
-STEP_OPS, LIGHT_OPS = 51, {"": 33, "_exp2": 76}
+KERNELS = {  # ISA level: lanes, ops per step, ops per light by path
+    "avx2": (8, 51, {"": 33, "_exp2": 76}),
+    "avx512": (16, 36, {"": 30, "_exp2": 69}),
+}
 
 
-def bound(lights, path=""):
-    return 8 * GHZ * 1e9 / ((STEP_OPS + LIGHT_OPS[path] * lights) / PIPES)
+def bound(isa, lights, path=""):
+    lanes, step, light = KERNELS[isa]
+    return lanes * GHZ * 1e9 / ((step + light[path] * lights) / PIPES)
 
 
 def median(name):
@@ -37,23 +41,25 @@ lines = [
     "## Shading kernel alone (L1-resident, perspective V)",
     "",
     "x^s with s = 3 is computed by multiplies (whole exponents), with s = 2.5 as exp2(s log2 x).",
-    "",
-    "| lights | s | scalar twin | 8 lanes | ratio | derived bound | 8 lanes / bound |",
-    "|---|---|---|---|---|---|---|",
+    "Each ISA level against its own scalar twin (the avx512 twin takes AVX-512's estimates).",
 ]
-for path, s_label in (("", "3"), ("_exp2", "2.5")):
-    for data in ("persp", "sphere"):
-        for lights in (1, 3, 8):
-            s = median(f"shade/scalar_{data}{path}/{lights}")
-            w = median(f"shade/simd_{data}{path}/{lights}")
-            if not s or not w:
-                continue
-            fs, fw = s["fragments/s"], w["fragments/s"]
-            kind = "random normals" if data == "persp" else "sphere: coherent stamps"
-            b = bound(lights, path)
-            lines.append(f"| {lights} ({kind}) | {s_label} | {fs / 1e6:.1f} M frag/s | "
-                         f"{fw / 1e6:.1f} M frag/s | {fw / fs:.2f}x | {b / 1e6:.0f} M frag/s | "
-                         f"{100 * fw / b:.0f}% |")
+for isa, lanes in (("avx2", 8), ("avx512", 16)):
+    lines += ["", f"### {isa}: {lanes} lanes", "",
+              f"| lights | s | scalar twin | {lanes} lanes | ratio | derived bound | {lanes} lanes / bound |",
+              "|---|---|---|---|---|---|---|"]
+    for path, s_label in (("", "3"), ("_exp2", "2.5")):
+        for data in ("persp", "sphere"):
+            for lights in (1, 3, 8):
+                s = median(f"shade/{isa}_scalar_{data}{path}/{lights}")
+                w = median(f"shade/{isa}_simd_{data}{path}/{lights}")
+                if not s or not w or "fragments/s" not in s or "fragments/s" not in w:
+                    continue
+                fs, fw = s["fragments/s"], w["fragments/s"]
+                kind = "random normals" if data == "persp" else "sphere: coherent stamps"
+                b = bound(isa, lights, path)
+                lines.append(f"| {lights} ({kind}) | {s_label} | {fs / 1e6:.1f} M frag/s | "
+                             f"{fw / 1e6:.1f} M frag/s | {fw / fs:.2f}x | {b / 1e6:.0f} M frag/s | "
+                             f"{100 * fw / b:.0f}% |")
 
 lines += ["", "## Vertex stage (64k vertices)", "", "| variant | scalar twin | 8 lanes | ratio |",
           "|---|---|---|---|"]

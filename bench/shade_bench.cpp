@@ -1,4 +1,5 @@
-// The shading kernel alone, on L1-resident fragments: scalar twin vs wide lanes, by light count.
+// The shading kernel alone, on L1-resident fragments: scalar twin vs wide lanes, by light count,
+// for the AVX2 (8 lanes) and AVX-512 (16 lanes) levels.
 #include <gz/shade.h>
 
 #include <benchmark/benchmark.h>
@@ -14,8 +15,13 @@ namespace {
 // Sphere fragments: the front of a unit sphere 5 units away, in scan order, so neighbouring
 // lanes have neighbouring normals as in a rendered stamp.
 // s = 3 takes the multiply path of x^s (a whole exponent), s = 2.5 the exp2(s log2 x) one.
-void shade(benchmark::State& state, gz::Backend backend, gz::Projection projection, bool sphere,
-           float s) {
+// The ISA level's scalar twin and wide lanes: 8 under avx2, 16 under avx512.
+void shade(benchmark::State& state, gz::Isa isa, gz::Backend backend, gz::Projection projection,
+           bool sphere, float s) {
+    if (!gz::isaSupported(isa)) {
+        state.SkipWithError("this CPU does not run the ISA level");
+        return;
+    }
     const int lights = int(state.range(0));
     constexpr size_t n = 1024; // 1024 fragments * 12 arrays * 4 B = 48 KiB: L1/L2 resident
     std::mt19937 rng(7);
@@ -42,7 +48,7 @@ void shade(benchmark::State& state, gz::Backend backend, gz::Projection projecti
                               in[5].data(), in[6].data(), in[7].data(), in[8].data(), n};
     const gz::ColorsOut fout{out[0].data(), out[1].data(), out[2].data()};
     for (auto _ : state) {
-        gz::shadeFragments(fin, ls, {0.1f, 0.3f, 0.6f, s}, projection, fout, backend);
+        gz::shadeFragments(fin, ls, {0.1f, 0.3f, 0.6f, s}, projection, fout, backend, isa);
         benchmark::DoNotOptimize(out[0].data());
         benchmark::ClobberMemory();
     }
@@ -53,14 +59,25 @@ void shade(benchmark::State& state, gz::Backend backend, gz::Projection projecti
 } // namespace
 
 // clang-format off
-BENCHMARK_CAPTURE(shade, scalar_persp, gz::Backend::Scalar, gz::Projection::Perspective, false, 3.f)->Arg(1)->Arg(3)->Arg(8);
-BENCHMARK_CAPTURE(shade, simd_persp, gz::Backend::Simd, gz::Projection::Perspective, false, 3.f)->Arg(1)->Arg(3)->Arg(8);
-BENCHMARK_CAPTURE(shade, scalar_ortho, gz::Backend::Scalar, gz::Projection::Orthographic, false, 3.f)->Arg(3);
-BENCHMARK_CAPTURE(shade, simd_ortho, gz::Backend::Simd, gz::Projection::Orthographic, false, 3.f)->Arg(3);
-BENCHMARK_CAPTURE(shade, scalar_sphere, gz::Backend::Scalar, gz::Projection::Perspective, true, 3.f)->Arg(1)->Arg(3)->Arg(8);
-BENCHMARK_CAPTURE(shade, simd_sphere, gz::Backend::Simd, gz::Projection::Perspective, true, 3.f)->Arg(1)->Arg(3)->Arg(8);
-BENCHMARK_CAPTURE(shade, scalar_persp_exp2, gz::Backend::Scalar, gz::Projection::Perspective, false, 2.5f)->Arg(1)->Arg(3)->Arg(8);
-BENCHMARK_CAPTURE(shade, simd_persp_exp2, gz::Backend::Simd, gz::Projection::Perspective, false, 2.5f)->Arg(1)->Arg(3)->Arg(8);
-BENCHMARK_CAPTURE(shade, scalar_sphere_exp2, gz::Backend::Scalar, gz::Projection::Perspective, true, 2.5f)->Arg(3);
-BENCHMARK_CAPTURE(shade, simd_sphere_exp2, gz::Backend::Simd, gz::Projection::Perspective, true, 2.5f)->Arg(3);
+// shade/<isa>_<backend>_<fragments>[_exp2]/<lights>
+BENCHMARK_CAPTURE(shade, avx2_scalar_persp, gz::Isa::Avx2, gz::Backend::Scalar, gz::Projection::Perspective, false, 3.f)->Arg(1)->Arg(3)->Arg(8);
+BENCHMARK_CAPTURE(shade, avx2_simd_persp, gz::Isa::Avx2, gz::Backend::Simd, gz::Projection::Perspective, false, 3.f)->Arg(1)->Arg(3)->Arg(8);
+BENCHMARK_CAPTURE(shade, avx2_scalar_ortho, gz::Isa::Avx2, gz::Backend::Scalar, gz::Projection::Orthographic, false, 3.f)->Arg(3);
+BENCHMARK_CAPTURE(shade, avx2_simd_ortho, gz::Isa::Avx2, gz::Backend::Simd, gz::Projection::Orthographic, false, 3.f)->Arg(3);
+BENCHMARK_CAPTURE(shade, avx2_scalar_sphere, gz::Isa::Avx2, gz::Backend::Scalar, gz::Projection::Perspective, true, 3.f)->Arg(1)->Arg(3)->Arg(8);
+BENCHMARK_CAPTURE(shade, avx2_simd_sphere, gz::Isa::Avx2, gz::Backend::Simd, gz::Projection::Perspective, true, 3.f)->Arg(1)->Arg(3)->Arg(8);
+BENCHMARK_CAPTURE(shade, avx2_scalar_persp_exp2, gz::Isa::Avx2, gz::Backend::Scalar, gz::Projection::Perspective, false, 2.5f)->Arg(1)->Arg(3)->Arg(8);
+BENCHMARK_CAPTURE(shade, avx2_simd_persp_exp2, gz::Isa::Avx2, gz::Backend::Simd, gz::Projection::Perspective, false, 2.5f)->Arg(1)->Arg(3)->Arg(8);
+BENCHMARK_CAPTURE(shade, avx2_scalar_sphere_exp2, gz::Isa::Avx2, gz::Backend::Scalar, gz::Projection::Perspective, true, 2.5f)->Arg(3);
+BENCHMARK_CAPTURE(shade, avx2_simd_sphere_exp2, gz::Isa::Avx2, gz::Backend::Simd, gz::Projection::Perspective, true, 2.5f)->Arg(3);
+BENCHMARK_CAPTURE(shade, avx512_scalar_persp, gz::Isa::Avx512, gz::Backend::Scalar, gz::Projection::Perspective, false, 3.f)->Arg(1)->Arg(3)->Arg(8);
+BENCHMARK_CAPTURE(shade, avx512_simd_persp, gz::Isa::Avx512, gz::Backend::Simd, gz::Projection::Perspective, false, 3.f)->Arg(1)->Arg(3)->Arg(8);
+BENCHMARK_CAPTURE(shade, avx512_scalar_ortho, gz::Isa::Avx512, gz::Backend::Scalar, gz::Projection::Orthographic, false, 3.f)->Arg(3);
+BENCHMARK_CAPTURE(shade, avx512_simd_ortho, gz::Isa::Avx512, gz::Backend::Simd, gz::Projection::Orthographic, false, 3.f)->Arg(3);
+BENCHMARK_CAPTURE(shade, avx512_scalar_sphere, gz::Isa::Avx512, gz::Backend::Scalar, gz::Projection::Perspective, true, 3.f)->Arg(1)->Arg(3)->Arg(8);
+BENCHMARK_CAPTURE(shade, avx512_simd_sphere, gz::Isa::Avx512, gz::Backend::Simd, gz::Projection::Perspective, true, 3.f)->Arg(1)->Arg(3)->Arg(8);
+BENCHMARK_CAPTURE(shade, avx512_scalar_persp_exp2, gz::Isa::Avx512, gz::Backend::Scalar, gz::Projection::Perspective, false, 2.5f)->Arg(1)->Arg(3)->Arg(8);
+BENCHMARK_CAPTURE(shade, avx512_simd_persp_exp2, gz::Isa::Avx512, gz::Backend::Simd, gz::Projection::Perspective, false, 2.5f)->Arg(1)->Arg(3)->Arg(8);
+BENCHMARK_CAPTURE(shade, avx512_scalar_sphere_exp2, gz::Isa::Avx512, gz::Backend::Scalar, gz::Projection::Perspective, true, 2.5f)->Arg(3);
+BENCHMARK_CAPTURE(shade, avx512_simd_sphere_exp2, gz::Isa::Avx512, gz::Backend::Simd, gz::Projection::Perspective, true, 2.5f)->Arg(3);
 // clang-format on
