@@ -41,7 +41,8 @@ lines = [
     "## Shading kernel alone (L1-resident, perspective V)",
     "",
     "x^s with s = 3 is computed by multiplies (whole exponents), with s = 2.5 as exp2(s log2 x).",
-    "Each ISA level against its own scalar twin (the avx512 twin takes AVX-512's estimates).",
+    "Each ISA level against its own scalar twin (the avx512 twin takes AVX-512's estimates),",
+    "the two timed in turns within every iteration (the ratio is of the summed times).",
 ]
 for isa, lanes in (("avx2", 8), ("avx512", 16)):
     lines += ["", f"### {isa}: {lanes} lanes", "",
@@ -50,15 +51,14 @@ for isa, lanes in (("avx2", 8), ("avx512", 16)):
     for path, s_label in (("", "3"), ("_exp2", "2.5")):
         for data in ("persp", "sphere"):
             for lights in (1, 3, 8):
-                s = median(f"shade/{isa}_scalar_{data}{path}/{lights}")
-                w = median(f"shade/{isa}_simd_{data}{path}/{lights}")
-                if not s or not w or "fragments/s" not in s or "fragments/s" not in w:
+                m = median(f"shade/{isa}_{data}{path}/{lights}")
+                if not m or "wide" not in m:
                     continue
-                fs, fw = s["fragments/s"], w["fragments/s"]
+                fs, fw = m["scalar"], m["wide"]
                 kind = "random normals" if data == "persp" else "sphere: coherent stamps"
                 b = bound(isa, lights, path)
                 lines.append(f"| {lights} ({kind}) | {s_label} | {fs / 1e6:.1f} M frag/s | "
-                             f"{fw / 1e6:.1f} M frag/s | {fw / fs:.2f}x | {b / 1e6:.0f} M frag/s | "
+                             f"{fw / 1e6:.1f} M frag/s | {m['ratio']:.2f}x | {b / 1e6:.0f} M frag/s | "
                              f"{100 * fw / b:.0f}% |")
 
 lines += ["", "## Vertex stage (64k vertices)", "", "| variant | scalar twin | 8 lanes | ratio |",

@@ -5,6 +5,7 @@
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <random>
 #include <vector>
@@ -15,9 +16,11 @@ namespace {
 // Sphere fragments: the front of a unit sphere 5 units away, in scan order, so neighbouring
 // lanes have neighbouring normals as in a rendered stamp.
 // s = 3 takes the multiply path of x^s (a whole exponent), s = 2.5 the exp2(s log2 x) one.
-// The ISA level's scalar twin and wide lanes: 8 under avx2, 16 under avx512.
-void shade(benchmark::State& state, gz::Isa isa, gz::Backend backend, gz::Projection projection,
-           bool sphere, float s) {
+// The ISA level's scalar twin and its wide lanes (8 under avx2, 16 under avx512), timed in
+// turns within every iteration, so both see the same speed of this machine (whose cores change
+// speed by about 30% from one second to the next): counters "scalar" and "wide" in fragments/s,
+// and their ratio.
+void shade(benchmark::State& state, gz::Isa isa, gz::Projection projection, bool sphere, float s) {
     if (!gz::isaSupported(isa)) {
         state.SkipWithError("this CPU does not run the ISA level");
         return;
@@ -47,37 +50,39 @@ void shade(benchmark::State& state, gz::Isa isa, gz::Backend backend, gz::Projec
     const gz::FragmentsIn fin{in[0].data(), in[1].data(), in[2].data(), in[3].data(), in[4].data(),
                               in[5].data(), in[6].data(), in[7].data(), in[8].data(), n};
     const gz::ColorsOut fout{out[0].data(), out[1].data(), out[2].data()};
+    using Clock = std::chrono::steady_clock;
+    double seconds[2] = {0, 0}; // scalar, wide
+    constexpr int kCalls = 4;   // per backend and iteration
     for (auto _ : state) {
-        gz::shadeFragments(fin, ls, {0.1f, 0.3f, 0.6f, s}, projection, fout, backend, isa);
-        benchmark::DoNotOptimize(out[0].data());
-        benchmark::ClobberMemory();
+        for (int b = 0; b < 2; ++b) {
+            const gz::Backend backend = b == 0 ? gz::Backend::Scalar : gz::Backend::Simd;
+            const auto start = Clock::now();
+            for (int call = 0; call < kCalls; ++call) {
+                gz::shadeFragments(fin, ls, {0.1f, 0.3f, 0.6f, s}, projection, fout, backend, isa);
+                benchmark::DoNotOptimize(out[0].data());
+                benchmark::ClobberMemory();
+            }
+            seconds[b] += std::chrono::duration<double>(Clock::now() - start).count();
+        }
     }
-    state.counters["fragments/s"] =
-        benchmark::Counter(double(n) * state.iterations(), benchmark::Counter::kIsRate);
+    const double fragments = double(n) * kCalls * double(state.iterations());
+    state.counters["scalar"] = fragments / seconds[0];
+    state.counters["wide"] = fragments / seconds[1];
+    state.counters["ratio"] = seconds[0] / seconds[1];
 }
 
 } // namespace
 
 // clang-format off
-// shade/<isa>_<backend>_<fragments>[_exp2]/<lights>
-BENCHMARK_CAPTURE(shade, avx2_scalar_persp, gz::Isa::Avx2, gz::Backend::Scalar, gz::Projection::Perspective, false, 3.f)->Arg(1)->Arg(3)->Arg(8);
-BENCHMARK_CAPTURE(shade, avx2_simd_persp, gz::Isa::Avx2, gz::Backend::Simd, gz::Projection::Perspective, false, 3.f)->Arg(1)->Arg(3)->Arg(8);
-BENCHMARK_CAPTURE(shade, avx2_scalar_ortho, gz::Isa::Avx2, gz::Backend::Scalar, gz::Projection::Orthographic, false, 3.f)->Arg(3);
-BENCHMARK_CAPTURE(shade, avx2_simd_ortho, gz::Isa::Avx2, gz::Backend::Simd, gz::Projection::Orthographic, false, 3.f)->Arg(3);
-BENCHMARK_CAPTURE(shade, avx2_scalar_sphere, gz::Isa::Avx2, gz::Backend::Scalar, gz::Projection::Perspective, true, 3.f)->Arg(1)->Arg(3)->Arg(8);
-BENCHMARK_CAPTURE(shade, avx2_simd_sphere, gz::Isa::Avx2, gz::Backend::Simd, gz::Projection::Perspective, true, 3.f)->Arg(1)->Arg(3)->Arg(8);
-BENCHMARK_CAPTURE(shade, avx2_scalar_persp_exp2, gz::Isa::Avx2, gz::Backend::Scalar, gz::Projection::Perspective, false, 2.5f)->Arg(1)->Arg(3)->Arg(8);
-BENCHMARK_CAPTURE(shade, avx2_simd_persp_exp2, gz::Isa::Avx2, gz::Backend::Simd, gz::Projection::Perspective, false, 2.5f)->Arg(1)->Arg(3)->Arg(8);
-BENCHMARK_CAPTURE(shade, avx2_scalar_sphere_exp2, gz::Isa::Avx2, gz::Backend::Scalar, gz::Projection::Perspective, true, 2.5f)->Arg(3);
-BENCHMARK_CAPTURE(shade, avx2_simd_sphere_exp2, gz::Isa::Avx2, gz::Backend::Simd, gz::Projection::Perspective, true, 2.5f)->Arg(3);
-BENCHMARK_CAPTURE(shade, avx512_scalar_persp, gz::Isa::Avx512, gz::Backend::Scalar, gz::Projection::Perspective, false, 3.f)->Arg(1)->Arg(3)->Arg(8);
-BENCHMARK_CAPTURE(shade, avx512_simd_persp, gz::Isa::Avx512, gz::Backend::Simd, gz::Projection::Perspective, false, 3.f)->Arg(1)->Arg(3)->Arg(8);
-BENCHMARK_CAPTURE(shade, avx512_scalar_ortho, gz::Isa::Avx512, gz::Backend::Scalar, gz::Projection::Orthographic, false, 3.f)->Arg(3);
-BENCHMARK_CAPTURE(shade, avx512_simd_ortho, gz::Isa::Avx512, gz::Backend::Simd, gz::Projection::Orthographic, false, 3.f)->Arg(3);
-BENCHMARK_CAPTURE(shade, avx512_scalar_sphere, gz::Isa::Avx512, gz::Backend::Scalar, gz::Projection::Perspective, true, 3.f)->Arg(1)->Arg(3)->Arg(8);
-BENCHMARK_CAPTURE(shade, avx512_simd_sphere, gz::Isa::Avx512, gz::Backend::Simd, gz::Projection::Perspective, true, 3.f)->Arg(1)->Arg(3)->Arg(8);
-BENCHMARK_CAPTURE(shade, avx512_scalar_persp_exp2, gz::Isa::Avx512, gz::Backend::Scalar, gz::Projection::Perspective, false, 2.5f)->Arg(1)->Arg(3)->Arg(8);
-BENCHMARK_CAPTURE(shade, avx512_simd_persp_exp2, gz::Isa::Avx512, gz::Backend::Simd, gz::Projection::Perspective, false, 2.5f)->Arg(1)->Arg(3)->Arg(8);
-BENCHMARK_CAPTURE(shade, avx512_scalar_sphere_exp2, gz::Isa::Avx512, gz::Backend::Scalar, gz::Projection::Perspective, true, 2.5f)->Arg(3);
-BENCHMARK_CAPTURE(shade, avx512_simd_sphere_exp2, gz::Isa::Avx512, gz::Backend::Simd, gz::Projection::Perspective, true, 2.5f)->Arg(3);
+// shade/<isa>_<fragments>[_exp2]/<lights>
+BENCHMARK_CAPTURE(shade, avx2_persp, gz::Isa::Avx2, gz::Projection::Perspective, false, 3.f)->Arg(1)->Arg(3)->Arg(8);
+BENCHMARK_CAPTURE(shade, avx2_ortho, gz::Isa::Avx2, gz::Projection::Orthographic, false, 3.f)->Arg(3);
+BENCHMARK_CAPTURE(shade, avx2_sphere, gz::Isa::Avx2, gz::Projection::Perspective, true, 3.f)->Arg(1)->Arg(3)->Arg(8);
+BENCHMARK_CAPTURE(shade, avx2_persp_exp2, gz::Isa::Avx2, gz::Projection::Perspective, false, 2.5f)->Arg(1)->Arg(3)->Arg(8);
+BENCHMARK_CAPTURE(shade, avx2_sphere_exp2, gz::Isa::Avx2, gz::Projection::Perspective, true, 2.5f)->Arg(3);
+BENCHMARK_CAPTURE(shade, avx512_persp, gz::Isa::Avx512, gz::Projection::Perspective, false, 3.f)->Arg(1)->Arg(3)->Arg(8);
+BENCHMARK_CAPTURE(shade, avx512_ortho, gz::Isa::Avx512, gz::Projection::Orthographic, false, 3.f)->Arg(3);
+BENCHMARK_CAPTURE(shade, avx512_sphere, gz::Isa::Avx512, gz::Projection::Perspective, true, 3.f)->Arg(1)->Arg(3)->Arg(8);
+BENCHMARK_CAPTURE(shade, avx512_persp_exp2, gz::Isa::Avx512, gz::Projection::Perspective, false, 2.5f)->Arg(1)->Arg(3)->Arg(8);
+BENCHMARK_CAPTURE(shade, avx512_sphere_exp2, gz::Isa::Avx512, gz::Projection::Perspective, true, 2.5f)->Arg(3);
 // clang-format on
