@@ -1,5 +1,5 @@
 cmake_minimum_required(VERSION 3.25)
-project(Gz VERSION 0.1.0 DESCRIPTION "SIMD data-oriented CPU shading engine" LANGUAGES CXX)
+project(Gz VERSION 0.2.0 DESCRIPTION "SIMD data-oriented CPU shading engine" LANGUAGES CXX)
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
     set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
@@ -63,8 +63,10 @@ foreach(k gz_kernels_avx2 gz_kernels_sse2 gz_kernels_avx512)
 endforeach()
 if(NOT GZ_NATIVE)
     target_compile_options(gz_kernels_avx2 PRIVATE -mavx2 -mfma)
-    target_compile_options(gz_kernels_avx512 PRIVATE -mavx2 -mfma -mavx512f)
 endif()
+# The AVX-512 lighting needs its flags even under GZ_NATIVE on a CPU without AVX-512 (the
+# dispatch never runs it there).
+target_compile_options(gz_kernels_avx512 PRIVATE -mavx2 -mfma -mavx512f)
 
 # --- The engine (no image or mesh-file I/O: unit tests link only this) -------------------------
 add_library(gz_engine STATIC

@@ -24,7 +24,6 @@
 #error "simd/lanes.h is included from kernels_<isa>.cpp only"
 #endif
 
-#include <bit>
 #include <climits>
 #include <cmath>
 #include <cstdint>
@@ -234,6 +233,8 @@ struct Wide16 {
 };
 #endif
 
+// (Builtins rather than std::fma, std::bit_cast: unoptimized builds emit those as weak symbols,
+// shared with the other ISA objects.)
 struct Scalar {
     using F = float;
     using I = int32_t;
@@ -248,28 +249,28 @@ struct Scalar {
 
     static F madd(F a, F b, F c) {
 #if GZ_ISA_FMA
-        return std::fma(a, b, c); // one vfmadd instruction under -mfma
+        return __builtin_fmaf(a, b, c); // one vfmadd instruction under -mfma
 #else
         return a * b + c;
 #endif
     }
     static F nmadd(F a, F b, F c) {
 #if GZ_ISA_FMA
-        return std::fma(-a, b, c);
+        return __builtin_fmaf(-a, b, c);
 #else
         return c - a * b;
 #endif
     }
     static F msub(F a, F b, F c) {
 #if GZ_ISA_FMA
-        return std::fma(a, b, -c);
+        return __builtin_fmaf(a, b, -c);
 #else
         return a * b - c;
 #endif
     }
     static F min(F a, F b) { return a < b ? a : b; } // minss: b when unordered
     static F max(F a, F b) { return a > b ? a : b; } // maxss: b when unordered
-    static F sqrt(F a) { return std::sqrt(a); }
+    static F sqrt(F a) { return __builtin_sqrtf(a); }
 #if GZ_ISA_AVX512
     static F rcpEstimate(F a) {
         return _mm_cvtss_f32(_mm_rcp14_ss(_mm_setzero_ps(), _mm_set_ss(a)));
@@ -286,8 +287,8 @@ struct Scalar {
 
     static F toFloat(I i) { return F(i); }
     static I truncToInt(F f) { return I(f); }
-    static F asFloat(I i) { return std::bit_cast<F>(i); }
-    static I asInt(F f) { return std::bit_cast<I>(f); }
+    static F asFloat(I i) { return __builtin_bit_cast(F, i); }
+    static I asInt(F f) { return __builtin_bit_cast(I, f); }
     static I shiftLeft(I i, int n) { return I(uint32_t(i) << n); }
 
     static M nonNegative(I i) { return i >= 0; }

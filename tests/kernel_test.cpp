@@ -363,6 +363,55 @@ TEST(RasterKernel, WideEqualsScalarOnRandomTriangles) {
     }
 }
 
+// Phong lighting waits for the end of the tile (raster.inl); rendering the triangles one tile
+// job each, so each one's fragments are lit before the next is drawn, must give the same bits.
+// The triangles mix four draw states (two light sets, Color, no depth test), first
+// interleaved triangle by triangle, then in runs (whole stamps of one state pile up past a
+// StampList's 64), so every flush on a change of state is taken.
+TEST(RasterKernel, DeferredLightingEqualsLightingEachTriangleAtOnce) {
+    LightK lightsA[2] = {{0, 1, 0, 0.3f, 0.03f, 0.03f, 0.6f, 0.06f, 0.06f},
+                         {0.6f, 0, 0.8f, 0.03f, 0.3f, 0.03f, 0.06f, 0.6f, 0.06f}};
+    LightK lightB{0, 0, 1, 0.5f, 0.4f, 0.3f, 0.9f, 0.8f, 0.7f};
+    const ShadeParams spA{lightsA, 2, 0.1f, 12.f}, spB{&lightB, 1, 0.3f, 2.5f};
+    const int W = 60, H = 58;
+    for (bool persp : {false, true}) {
+        const std::vector<DrawStateK> states = {{spA, FragMode::Phong, true, persp},
+                                                {spB, FragMode::Phong, true, persp},
+                                                {spA, FragMode::Color, true, persp},
+                                                {spB, FragMode::Phong, false, persp}};
+        TriList tris = randomTriangles(21, 400, W, H);
+        ASSERT_GT(tris.size(), 250u);
+        for (size_t i = 0; i < tris.size(); ++i)
+            tris[i].state = uint32_t(i < 120 ? i % 4 : (i / 70) % 2);
+        std::vector<StampData> initial(limits::kStampsPerTile);
+        for (StampData& s : initial)
+            for (int k = 0; k < 8; ++k) s.d[k] = -1.f, s.r[k] = s.g[k] = s.b[k] = s.a[k] = 0.25f;
+        const auto job = [&](std::vector<StampData>& stamps, const TriSetup* const* order,
+                             size_t count) {
+            return TileJob{stamps.data(), 0, 0, W, H, order, count, states.data(), 0, {}, 0.f};
+        };
+        std::vector<const TriSetup*> order(tris.size());
+        for (size_t i = 0; i < order.size(); ++i) order[i] = &tris[i];
+        for (const IsaKernels& isa : isaLevels())
+            for (const Kernels* k : {isa.wide, isa.scalar}) {
+                simd::FlushDenormals ftz;
+                std::vector<StampData> deferred = initial, eager = initial;
+                const FragmentCounts all = k->renderTile(job(deferred, order.data(), order.size()));
+                FragmentCounts each{};
+                for (size_t i = 0; i < order.size(); ++i) {
+                    const FragmentCounts c = k->renderTile(job(eager, &order[i], 1));
+                    each.written += c.written;
+                    each.lit += c.lit;
+                }
+                EXPECT_TRUE(sameStamps(deferred, eager))
+                    << isa.name << (k == isa.wide ? " wide" : " scalar") << " persp=" << persp;
+                EXPECT_EQ(all.written, each.written) << isa.name;
+                EXPECT_GT(all.lit, 1000u) << isa.name;
+                EXPECT_LT(all.lit, each.lit) << isa.name << ": overwritten fragments are not lit";
+            }
+    }
+}
+
 // A tile's lazy planes (TileJob::lazy): stale memory (NaN) in them renders exactly as the
 // same memory filled with the clear values beforehand, and the other planes are kept.
 TEST(RasterKernel, LazyPlanesRenderAsClearedOnes) {

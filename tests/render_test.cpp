@@ -197,6 +197,12 @@ TEST(Deferred, MixedDrawsInOneTileMatchAcrossBackendsAndReference) {
         add(54, 60, true, true, false);              // Phong without the depth test
         add(55, 40, false, false, false);            // colors only without the depth test
         checkScene(s, std::string("mixed ") + (perspective ? "persp" : "ortho"), 3000);
+        // Deferring changes no bit: each draw rendered (and lit) before the next is submitted
+        // gives the same image.
+        SceneSpec eager = s;
+        eager.finishEachDraw = true;
+        for (const gz::Options& o : allBackends())
+            EXPECT_TRUE(sameBits(renderGz(s, o), renderGz(eager, o))) << describe(o);
     }
 }
 

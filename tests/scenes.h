@@ -35,6 +35,7 @@ struct SceneSpec {
     glm::vec4 clearColor{0, 0, 0, 1};
     float clearDepth = -1;
     std::vector<DrawSpec> draws;
+    bool finishEachDraw = false; // render each draw before the next is submitted (Gz::finish)
 };
 
 inline gzref::Mat4 toRef(const glm::dmat4& m) {
@@ -60,6 +61,7 @@ inline gz::Image renderGz(const SceneSpec& s, const gz::Options& o,
         d.lighting ? gz.enable(gz::GZ_LIGHTING) : gz.disable(gz::GZ_LIGHTING);
         d.depthTest ? gz.enable(gz::GZ_DEPTH_TEST) : gz.disable(gz::GZ_DEPTH_TEST);
         gz.drawMesh(d.mesh);
+        if (s.finishEachDraw) gz.finish();
     }
     if (depth) *depth = gz.depthImage();
     if (stats) *stats = gz.stats();

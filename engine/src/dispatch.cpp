@@ -52,7 +52,7 @@ const Kernels& kernelsFor(Isa isa, Backend backend) {
         if (!isaSupported(Isa::Avx512)) throw Error("this CPU cannot run the AVX-512 kernels");
         return wide ? avx512::wideKernels() : avx512::scalarKernels();
     case Isa::Avx2:
-        if (!simd::cpuHasAvx2Fma()) throw Error("this CPU cannot run the AVX2+FMA kernels");
+        if (!isaSupported(Isa::Avx2)) throw Error("this CPU cannot run the AVX2+FMA kernels");
         return wide ? avx2::wideKernels() : avx2::scalarKernels();
     default:
         return wide ? sse2::wideKernels() : sse2::scalarKernels();

@@ -157,7 +157,7 @@ FragmentCounts Frame::render(const Kernels& kernels, tbb::task_arena& arena) {
                 tbb::blocked_range<size_t>(0, bins_.size(), 1),
                 [&](const tbb::blocked_range<size_t>& range) {
                     simd::FlushDenormals ftz;
-                    FragmentCounts local;
+                    FragmentCounts local{};
                     for (size_t tile = range.begin(); tile != range.end(); ++tile) {
                         const auto& tris = bins_[tile];
                         if (tris.empty()) continue;

@@ -1,12 +1,13 @@
 // kernels.h — the data the kernels consume and produce, and the table that picks them.
 //
-// The kernels (shade.inl, vertex.inl, raster.inl) are templates over a lane type; every
-// kernels_<isa>.cpp instantiates them at two widths (Wide and Scalar) for one ISA level. Setup's
-// fast path (setup.inl) is AVX2 only, the twin of setup.cpp's scalar code rather than of a
-// 1-lane instantiation. The
-// structs here are plain data with raw pointers only: they are shared by both ISA builds, so
-// they carry no inline code that could be merged between them (ShadeParams' one constructor
-// with code is defined in dispatch.cpp, outside the ISA builds).
+// The kernels (shade.inl, vertex.inl, raster.inl) are templates over a lane type;
+// kernels_avx2.cpp and kernels_sse2.cpp instantiate them at two widths (Wide and Scalar) for one
+// ISA level, kernels_avx512.cpp only the lighting (Wide16 and Scalar), which the avx512 level's
+// tile kernel (built in kernels_avx2.cpp) calls. Setup's fast path (setup.inl) is AVX2 only, the
+// twin of setup.cpp's scalar code rather than of a 1-lane instantiation. The structs here are
+// plain data with raw pointers only: they are shared by the ISA builds, so they carry no inline
+// code that could be merged between them (ShadeParams' one constructor with code is defined in
+// dispatch.cpp, outside the ISA builds).
 #pragma once
 
 #include <gz/backend.h>
@@ -161,7 +162,7 @@ struct SetupDone {
 // What a tile's rendering did: fragments written (covered, in the frame, passing the depth
 // test), and fragments lit one by one (Phong's, only those still visible at the end).
 struct FragmentCounts {
-    uint64_t written = 0, lit = 0;
+    uint64_t written, lit; // (no initializers: an inline constructor would be shared by ISAs)
 };
 
 struct Kernels {
@@ -174,8 +175,8 @@ struct Kernels {
 // The resolved ISA for a request (Auto: AVX-512, else AVX2+FMA, where the CPU has it, else the
 // baseline).
 Isa resolveIsa(Isa requested);
-// The kernels of a resolved ISA at the backend's width. Throws gz::Error for AVX2 on a CPU
-// without it.
+// The kernels of a resolved ISA at the backend's width. Throws gz::Error for an ISA the CPU
+// does not run.
 const Kernels& kernelsFor(Isa isa, Backend backend);
 
 namespace avx2 {

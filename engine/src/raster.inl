@@ -112,10 +112,14 @@ template <class L, ShadeFn Shade> void lightQueued(FragmentQueue<L>& q) {
     using F = typename L::F;
     using Q = FragmentQueue<L>;
     if (q.steps == 0) return;
-    // The last vector's lanes past the last fragment are lit too, and dropped: zeros there.
-    const int whole = (q.fragments + Q::kPad - 1) / Q::kPad * Q::kPad;
+    // The last vector's lanes past the last fragment are lit too, and dropped: zeros there, up
+    // to the lighting's width (Shade's lanes may be wider than L's; its scalar twin's are 1),
+    // and at least one L vector, which the spread below loads.
+    constexpr int width = Shade != nullptr && L::size > 1 ? Q::kPad : L::size;
+    const int whole = (q.fragments + width - 1) / width * width;
     for (int k = 0; k < kVaryings; ++k)
-        for (int i = q.fragments; i < whole; i += L::size) L::storeu(q.v[k] + i, F(0.f));
+        for (int i = q.fragments; i < whole || i < q.fragments + L::size; i += L::size)
+            L::storeu(q.v[k] + i, F(0.f));
     if constexpr (Shade == nullptr) {
         if (q.state->perspective)
             lightInLanes<L, true>(q);
@@ -425,9 +429,10 @@ uint64_t resolveDeferred(const TileJob& tile, const PendingBits& pending) {
                 const auto put = [&](int k) {
                     L::storeu(queue.v[k] + queue.fragments, interpolate<L>(t, k, p1, p2));
                 };
-                for (int k : {kR, kG, kB, kA, kNx, kNy, kNz}) put(k);
+                // (Varyings kR..kNz always, kEx..kEz under perspective: enum order.)
+                for (int k = kR; k <= kNz; ++k) put(k);
                 if (ds.perspective)
-                    for (int k : {kEx, kEy, kEz}) put(k);
+                    for (int k = kEx; k <= kEz; ++k) put(k);
                 queue.stamp[queue.steps] = &st;
                 queue.lane[queue.steps] = uint8_t(lane);
                 queue.bits[queue.steps] = uint8_t(bits);
@@ -474,7 +479,7 @@ FragmentCounts renderTileKernel(const TileJob& tile) {
     if (tile.lazy) fillLazyPlanes<L>(tile);
     PendingBits pending{};
     bool anyPhong = false;
-    FragmentCounts counts;
+    FragmentCounts counts{};
     const bool borders = tile.frameW % limits::kStampW != 0 || tile.frameH % limits::kStampH != 0;
     for (size_t i = 0; i < tile.count; ++i) {
         if (i + kAhead < tile.count) prefetch(i + kAhead);

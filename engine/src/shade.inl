@@ -2,7 +2,8 @@
 //
 // Consumes: unit normals (or zero), the unit direction to the eye, base RGB, a light set.
 // Produces: lit RGB. Used by the vertex stage (Gouraud), the fragment stage (Phong) and the
-// embedding API, so all three compute the same bits.
+// embedding API, so within one build all three compute the same bits (the avx512 level's
+// Gouraud vertices are lit by the AVX2 build, its fragments by the AVX-512 one).
 
 // a.b, summed x, then y, then z.
 template <class L>

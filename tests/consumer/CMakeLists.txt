@@ -9,7 +9,7 @@ set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
 
 # The plain form: Gz::engine, whose dependencies (GLM, TBB, Threads) the package finds itself.
-find_package(Gz 0.1 REQUIRED)
+find_package(Gz 0.2 REQUIRED)
 
 # Only the installed public headers may be on Gz::engine's include path (no engine/src, no
 # source tree): a leak would let this project build here and break on a clean machine.
@@ -31,7 +31,7 @@ target_link_libraries(gz_consumer PRIVATE Gz::engine)
 # found by the package for Gz::io, and gz::Image::save must link.
 option(GZ_CONSUMER_IO "Also check Gz::io (needs OpenImageIO and assimp)" ON)
 if(GZ_CONSUMER_IO)
-    find_package(Gz 0.1 REQUIRED COMPONENTS io)
+    find_package(Gz 0.2 REQUIRED COMPONENTS io)
     add_executable(gz_consumer_io main.cpp)
     # loadMesh runs the package's mesh importer, an imported executable target.
     target_compile_definitions(gz_consumer_io PRIVATE GZ_CONSUMER_IO=1

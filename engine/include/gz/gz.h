@@ -60,8 +60,9 @@ struct FrameStats {
     uint64_t triangles = 0; // triangles submitted (before clipping) since resetStats()
     uint64_t fragments = 0; // fragments written (covered, in the frame, passing the depth test)
     // Fragments lit one by one (Phong shading). Lighting waits until a fragment can no longer be
-    // overwritten, so the fragments that later ones hide are written but never lit: for opaque
-    // draws between two finishes, at most one per pixel.
+    // overwritten, so the fragments that later ones hide are written but never lit: at most one
+    // per pixel and rendering of the pending triangles (finish(), and what finishes first; a
+    // draw also renders once 2^17 triangles are pending).
     uint64_t lit = 0;
 };
 
