@@ -368,13 +368,34 @@ void lightStep(const TriSetup& t, const ShadeParams& sp, StampData& st, int lane
     L::store(st.a + lane, field(kA));
 }
 
-// Lights the tile's pending Phong fragments (see the top of this file). Per step, the pending
+// The Phong draw states of a tile's triangles, for resolveDeferred's passes.
+struct PhongStates {
+    static constexpr int kMax = 8;
+    const DrawStateK* state[kMax];
+    int count = 0;
+    bool overflow = false; // more than kMax: one pass for all
+
+    void add(const DrawStateK* s) {
+        if (count > 0 && state[count - 1] == s) return;
+        for (int i = 0; i < count; ++i)
+            if (state[i] == s) return;
+        if (count == kMax)
+            overflow = true;
+        else
+            state[count++] = s;
+    }
+};
+
+// Lights the tile's pending Phong fragments (see the top of this file), clearing their bits in
+// its copy of `pending`. Per step, the pending
 // lanes of one triangle at a time: lit in place when they are the whole step (here, or by
 // Stamps), else their barycentrics packed and their varyings interpolated into the queue (per
-// lane the same operations either way, and as a Color fragment's).
+// lane the same operations either way, and as a Color fragment's). The queue and the stamp list
+// hold one draw state: where several draws' fragments interleave, one pass per state lights
+// them in full batches (one pass for all, flushing on each change, past PhongStates::kMax).
 // Returns the fragments lit.
 template <class L, ShadeFn Shade, StampFn Stamps>
-uint64_t resolveDeferred(const TileJob& tile, const PendingBits& pending) {
+uint64_t resolveDeferred(const TileJob& tile, PendingBits pending, const PhongStates& states) {
     using F = typename L::F;
     using I = typename L::I;
     using Q = FragmentQueue<L>;
@@ -384,61 +405,69 @@ uint64_t resolveDeferred(const TileJob& tile, const PendingBits& pending) {
     Q queue;
     StampList list;
     uint64_t lit = 0;
-    for (int s = 0; s < limits::kStampsPerTile; ++s) {
-        const unsigned stampBits = pending.stamp[s];
-        if (stampBits == 0) continue;
-        lit += unsigned(__builtin_popcount(stampBits));
-        StampData& st = tile.stamps[s];
-        for (int lane = 0; lane < limits::kStampSize; lane += W) {
-            unsigned left = (stampBits >> lane) & stepLanes;
-            if (left == 0) continue;
-            const I tags = L::asInt(L::load(st.b + lane));
-            const F b1 = L::load(st.r + lane), b2 = L::load(st.g + lane);
-            do {
-                const auto index = __builtin_bit_cast(int32_t, st.b[lane + __builtin_ctz(left)]);
-                const unsigned bits = left & L::bits(L::equal(tags, I(index)));
-                left &= ~bits;
-                const TriSetup& t = *tile.tris[index];
-                const DrawStateK& ds = tile.states[t.state];
-                if constexpr (Stamps != nullptr)
-                    if (bits == stepLanes) {
-                        if (list.state != &ds || list.count == StampList::kCapacity) {
-                            list.flush(Stamps);
-                            list.state = &ds;
+    const int passes = states.overflow ? 1 : states.count;
+    for (int pass = 0; pass < passes; ++pass) {
+        const DrawStateK* only = passes > 1 ? states.state[pass] : nullptr;
+        for (int s = 0; s < limits::kStampsPerTile; ++s) {
+            const unsigned stampBits = pending.stamp[s];
+            if (stampBits == 0) continue;
+            StampData& st = tile.stamps[s];
+            for (int lane = 0; lane < limits::kStampSize; lane += W) {
+                unsigned left = (stampBits >> lane) & stepLanes;
+                if (left == 0) continue;
+                const I tags = L::asInt(L::load(st.b + lane));
+                const F b1 = L::load(st.r + lane), b2 = L::load(st.g + lane);
+                do {
+                    const auto index =
+                        __builtin_bit_cast(int32_t, st.b[lane + __builtin_ctz(left)]);
+                    const unsigned bits = left & L::bits(L::equal(tags, I(index)));
+                    left &= ~bits;
+                    const TriSetup& t = *tile.tris[index];
+                    const DrawStateK& ds = tile.states[t.state];
+                    if (only != nullptr && &ds != only) continue; // another pass's
+                    // Lit from here on (its planes then hold colors, no more barycentrics).
+                    pending.stamp[s] = uint8_t(pending.stamp[s] & ~(bits << lane));
+                    lit += unsigned(__builtin_popcount(bits));
+                    if constexpr (Stamps != nullptr)
+                        if (bits == stepLanes) {
+                            if (list.state != &ds || list.count == StampList::kCapacity) {
+                                list.flush(Stamps);
+                                list.state = &ds;
+                            }
+                            list.stamps[list.count] = &st;
+                            list.tris[list.count++] = &t;
+                            break;
                         }
-                        list.stamps[list.count] = &st;
-                        list.tris[list.count++] = &t;
-                        break;
+                    if constexpr (Shade == nullptr)
+                        if (bits == stepLanes) {
+                            if (ds.perspective)
+                                lightStep<L, true>(t, ds.shade, st, lane, b1, b2);
+                            else
+                                lightStep<L, false>(t, ds.shade, st, lane, b1, b2);
+                            break;
+                        }
+                    if (queue.state != &ds) {
+                        lightQueued<L, Shade>(queue);
+                        queue.state = &ds;
                     }
-                if constexpr (Shade == nullptr)
-                    if (bits == stepLanes) {
-                        if (ds.perspective)
-                            lightStep<L, true>(t, ds.shade, st, lane, b1, b2);
-                        else
-                            lightStep<L, false>(t, ds.shade, st, lane, b1, b2);
-                        break;
-                    }
-                if (queue.state != &ds) {
-                    lightQueued<L, Shade>(queue);
-                    queue.state = &ds;
-                }
-                if (queue.fragments + W > Q::kCapacity) lightQueued<L, Shade>(queue);
-                // The barycentrics packed (two permutes, not one per varying).
-                const auto pack = L::compressing(bits);
-                const F p1 = L::permute(b1, pack), p2 = L::permute(b2, pack);
-                const auto put = [&](int k) {
-                    L::storeu(queue.v[k] + queue.fragments, interpolate<L>(t, k, p1, p2));
-                };
-                // (Varyings kR..kNz always, kEx..kEz under perspective: enum order.)
-                for (int k = kR; k <= kNz; ++k) put(k);
-                if (ds.perspective)
-                    for (int k = kEx; k <= kEz; ++k) put(k);
-                queue.stamp[queue.steps] = &st;
-                queue.lane[queue.steps] = uint8_t(lane);
-                queue.bits[queue.steps] = uint8_t(bits);
-                ++queue.steps;
-                queue.fragments += __builtin_popcount(bits);
-            } while (left != 0);
+                    if (queue.fragments + W > Q::kCapacity) lightQueued<L, Shade>(queue);
+                    // The barycentrics packed (two permutes, not one per varying).
+                    const auto pack = L::compressing(bits);
+                    const F p1 = L::permute(b1, pack), p2 = L::permute(b2, pack);
+                    const auto put = [&](int k) {
+                        L::storeu(queue.v[k] + queue.fragments, interpolate<L>(t, k, p1, p2));
+                    };
+                    // (Varyings kR..kNz always, kEx..kEz under perspective: enum order.)
+                    for (int k = kR; k <= kNz; ++k) put(k);
+                    if (ds.perspective)
+                        for (int k = kEx; k <= kEz; ++k) put(k);
+                    queue.stamp[queue.steps] = &st;
+                    queue.lane[queue.steps] = uint8_t(lane);
+                    queue.bits[queue.steps] = uint8_t(bits);
+                    ++queue.steps;
+                    queue.fragments += __builtin_popcount(bits);
+                } while (left != 0);
+            }
         }
     }
     lightQueued<L, Shade>(queue);
@@ -478,18 +507,18 @@ FragmentCounts renderTileKernel(const TileJob& tile) {
     for (size_t i = 0; i < kAhead && i < tile.count; ++i) prefetch(i);
     if (tile.lazy) fillLazyPlanes<L>(tile);
     PendingBits pending{};
-    bool anyPhong = false;
+    PhongStates phong;
     FragmentCounts counts{};
     const bool borders = tile.frameW % limits::kStampW != 0 || tile.frameH % limits::kStampH != 0;
     for (size_t i = 0; i < tile.count; ++i) {
         if (i + kAhead < tile.count) prefetch(i + kAhead);
         const TriSetup& t = *tile.tris[i];
         const DrawStateK& ds = tile.states[t.state];
-        anyPhong |= ds.mode == FragMode::Phong;
+        if (ds.mode == FragMode::Phong) phong.add(&ds);
         const auto index = uint32_t(i);
         counts.written += borders ? drawTriangleState<L, kRasterEdges>(t, index, ds, tile, pending)
                                   : drawTriangleState<L, 3>(t, index, ds, tile, pending);
     }
-    if (anyPhong) counts.lit = resolveDeferred<L, Shade, Stamps>(tile, pending);
+    if (phong.count > 0) counts.lit = resolveDeferred<L, Shade, Stamps>(tile, pending, phong);
     return counts;
 }
