@@ -62,13 +62,9 @@ constexpr PermTable makePermTable() {
 }
 alignas(64) inline constexpr PermTable kPermTable = makePermTable();
 
-#if !GZ_ISA_AVX512
-struct Wide {
-#if GZ_ISA_FMA
-    using Arch = xsimd::fma3<xsimd::avx2>;
-#else
-    using Arch = xsimd::sse2;
-#endif
+// The xsimd types of an architecture and their loads and stores (Wide's and Wide16's).
+template <class A> struct XsimdLanes {
+    using Arch = A;
     using F = xsimd::batch<float, Arch>;
     using I = xsimd::batch<int32_t, Arch>;
     using M = xsimd::batch_bool<float, Arch>;
@@ -79,6 +75,14 @@ struct Wide {
     static I loadI(const int32_t* p) { return I::load_aligned(p); }
     static void store(float* p, F v) { v.store_aligned(p); }
     static void storeu(float* p, F v) { v.store_unaligned(p); }
+};
+
+#if !GZ_ISA_AVX512
+#if GZ_ISA_FMA
+struct Wide : XsimdLanes<xsimd::fma3<xsimd::avx2>> {
+#else
+struct Wide : XsimdLanes<xsimd::sse2> {
+#endif
 
     // a*b + c and c - a*b: one rounding with FMA, two without.
     static F madd(F a, F b, F c) {
@@ -199,17 +203,7 @@ struct Wide {
 // 16 lanes of AVX-512F, with the names and semantics of Wide that the lighting uses. The
 // arithmetic is written with the intrinsics (xsimd 8.1's AVX-512 rsqrt does not compile);
 // comparisons and bitwise operators are xsimd's.
-struct Wide16 {
-    using Arch = xsimd::avx512f;
-    using F = xsimd::batch<float, Arch>;
-    using I = xsimd::batch<int32_t, Arch>;
-    using M = xsimd::batch_bool<float, Arch>;
-    static constexpr int size = int(F::size);
-
-    static F load(const float* p) { return F::load_aligned(p); }
-    static F loadu(const float* p) { return F::load_unaligned(p); }
-    static void store(float* p, F v) { v.store_aligned(p); }
-    static void storeu(float* p, F v) { v.store_unaligned(p); }
+struct Wide16 : XsimdLanes<xsimd::avx512f> {
 
     static F madd(F a, F b, F c) { return F(_mm512_fmadd_ps(a, b, c)); }
     static F nmadd(F a, F b, F c) { return F(_mm512_fnmadd_ps(a, b, c)); }
