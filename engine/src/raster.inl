@@ -387,13 +387,13 @@ struct PhongStates {
 };
 
 // Lights the tile's pending Phong fragments (see the top of this file), clearing their bits in
-// its copy of `pending`. Per step, the pending
-// lanes of one triangle at a time: lit in place when they are the whole step (here, or by
-// Stamps), else their barycentrics packed and their varyings interpolated into the queue (per
-// lane the same operations either way, and as a Color fragment's). The queue and the stamp list
-// hold one draw state: where several draws' fragments interleave, one pass per state lights
-// them in full batches (one pass for all, flushing on each change, past PhongStates::kMax).
-// Returns the fragments lit.
+// its copy of `pending`. Per step, the pending lanes of one triangle at a time: lit in place
+// when they are the whole step (here, or by Stamps), else their barycentrics packed and their
+// varyings interpolated into the queue (per lane the same operations either way, and as a
+// Color fragment's). The queue and the stamp list hold one draw state: where several draws'
+// fragments interleave, one pass per state lights them in full batches (past
+// PhongStates::kMax states, one pass for all, flushing on each change). Returns the fragments
+// lit.
 template <class L, ShadeFn Shade, StampFn Stamps>
 uint64_t resolveDeferred(const TileJob& tile, PendingBits pending, const PhongStates& states) {
     using F = typename L::F;
