@@ -6,9 +6,24 @@
 
 // The AVX-512 level: these kernels, with the Phong fragments lit by kernels_avx512.cpp (16
 // lanes, whole stamps two at a time in place; its scalar twin for the scalar backend).
+namespace gz::avx2 {
+struct Avx512Lighting {
+    static constexpr bool kOwn = false, kStamps = true;
+    static void shade(const ShadeJob& job) { avx512::shadeWide(job); }
+    static void stamps(const StampLightJob& job) { avx512::lightStamps(job); }
+};
+struct Avx512ScalarLighting {
+    static constexpr bool kOwn = false, kStamps = false;
+    static void shade(const ShadeJob& job) { avx512::shadeScalar(job); }
+    static void stamps(const StampLightJob&) {}
+};
+} // namespace gz::avx2
+
 namespace gz::avx512 {
 const Kernels& wideKernels() {
-    return avx2::kernelTable<avx2::Wide, &avx2::setupKernel, &shadeWide, &lightStamps>();
+    return avx2::kernelTable<avx2::Wide, &avx2::setupKernel, avx2::Avx512Lighting>();
 }
-const Kernels& scalarKernels() { return avx2::kernelTable<avx2::Scalar, nullptr, &shadeScalar>(); }
+const Kernels& scalarKernels() {
+    return avx2::kernelTable<avx2::Scalar, nullptr, avx2::Avx512ScalarLighting>();
+}
 } // namespace gz::avx512

@@ -16,13 +16,11 @@ namespace gz::GZ_ISA {
 #include "setup.inl"
 #endif
 
-// Shade (and Stamps): null to light Phong fragments in L's lanes, else the lighting kernels of
-// another build.
-template <class L, SetupDone (*Setup)(const SetupJob&), ShadeFn Shade = nullptr,
-          StampFn Stamps = nullptr>
+// Lighting: who lights Phong fragments (raster.inl), and then the embedding API's kernel too.
+template <class L, SetupDone (*Setup)(const SetupJob&), class Lighting = OwnLighting>
 const Kernels& kernelTable() {
-    static const Kernels table{&vertexKernel<L>, &renderTileKernel<L, Shade, Stamps>,
-                               Shade ? Shade : &shadeKernel<L>, Setup};
+    static const Kernels table{&vertexKernel<L>, &renderTileKernel<L, Lighting>,
+                               Lighting::kOwn ? &shadeKernel<L> : &Lighting::shade, Setup};
     return table;
 }
 

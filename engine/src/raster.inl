@@ -70,12 +70,15 @@ template <class L> struct FragmentQueue {
     int fragments = 0, steps = 0;
 };
 
-// Who lights the queue: null for this build's own lanes L, else another build's lighting
-// kernel (the embedding API's, gz/shade.h), called on the queue's arrays: the AVX-512 level
-// renders with the AVX2 raster and lights with kernels_avx512.cpp's 16 lanes.
-using ShadeFn = void (*)(const ShadeJob&);
-// And for whole stamps, lit in place (null: this build's own lanes, or the queue).
+// Who lights Phong fragments: OwnLighting, this build's own lanes L, or a policy of the same
+// shape calling another build's kernels (kernels_avx2.cpp's for the avx512 level): shade(), the
+// embedding API's kernel, on the queue's arrays, and with kStamps, stamps() on whole stamps.
 using StampFn = void (*)(const StampLightJob&);
+struct OwnLighting {
+    static constexpr bool kOwn = true, kStamps = false;
+    static void shade(const ShadeJob&) {}
+    static void stamps(const StampLightJob&) {}
+};
 
 // Whole stamps waiting for a StampFn, of one draw state.
 struct StampList {
@@ -108,19 +111,19 @@ template <class L, bool Perspective> void lightInLanes(FragmentQueue<L>& q) {
 }
 
 // Lights the queued fragments and spreads them back to their stamps.
-template <class L, ShadeFn Shade> void lightQueued(FragmentQueue<L>& q) {
+template <class L, class Lighting> void lightQueued(FragmentQueue<L>& q) {
     using F = typename L::F;
     using Q = FragmentQueue<L>;
     if (q.steps == 0) return;
     // The last vector's lanes past the last fragment are lit too, and dropped: zeros there, up
     // to the lighting's width (Shade's lanes may be wider than L's; its scalar twin's are 1),
     // and at least one L vector, which the spread below loads.
-    constexpr int width = Shade != nullptr && L::size > 1 ? Q::kPad : L::size;
+    constexpr int width = !Lighting::kOwn && L::size > 1 ? Q::kPad : L::size;
     const int whole = (q.fragments + width - 1) / width * width;
     for (int k = 0; k < kVaryings; ++k)
         for (int i = q.fragments; i < whole || i < q.fragments + L::size; i += L::size)
             L::storeu(q.v[k] + i, F(0.f));
-    if constexpr (Shade == nullptr) {
+    if constexpr (Lighting::kOwn) {
         if (q.state->perspective)
             lightInLanes<L, true>(q);
         else
@@ -129,7 +132,7 @@ template <class L, ShadeFn Shade> void lightQueued(FragmentQueue<L>& q) {
         const ShadeJob job{q.v[kNx], q.v[kNy], q.v[kNz],      q.v[kEx],       q.v[kEy],
                            q.v[kEz], q.v[kR],  q.v[kG],       q.v[kB],        q.v[kR],
                            q.v[kG],  q.v[kB],  size_t(whole), q.state->shade, q.state->perspective};
-        Shade(job);
+        Lighting::shade(job);
     }
     for (int step = 0, at = 0; step < q.steps; ++step) {
         const unsigned bits = q.bits[step];
@@ -388,20 +391,20 @@ struct PhongStates {
 
 // Lights the tile's pending Phong fragments (see the top of this file), clearing their bits in
 // its copy of `pending`. Per step, the pending lanes of one triangle at a time: lit in place
-// when they are the whole step (here, or by Stamps), else their barycentrics packed and their
-// varyings interpolated into the queue (per lane the same operations either way, and as a
+// when they are the whole step (here, or by Lighting::stamps), else their barycentrics packed and
+// their varyings interpolated into the queue (per lane the same operations either way, and as a
 // Color fragment's). The queue and the stamp list hold one draw state: where several draws'
 // fragments interleave, one pass per state lights them in full batches (past
 // PhongStates::kMax states, one pass for all, flushing on each change). Returns the fragments
 // lit.
-template <class L, ShadeFn Shade, StampFn Stamps>
+template <class L, class Lighting>
 uint64_t resolveDeferred(const TileJob& tile, PendingBits pending, const PhongStates& states) {
     using F = typename L::F;
     using I = typename L::I;
     using Q = FragmentQueue<L>;
     constexpr int W = L::size;
     constexpr unsigned stepLanes = (1u << W) - 1;
-    static_assert(Stamps == nullptr || W == limits::kStampSize, "Stamps takes whole stamps");
+    static_assert(!Lighting::kStamps || W == limits::kStampSize, "stamps() takes whole stamps");
     Q queue;
     StampList list;
     uint64_t lit = 0;
@@ -428,17 +431,17 @@ uint64_t resolveDeferred(const TileJob& tile, PendingBits pending, const PhongSt
                     // Lit from here on (its planes then hold colors, no more barycentrics).
                     pending.stamp[s] = uint8_t(pending.stamp[s] & ~(bits << lane));
                     lit += unsigned(__builtin_popcount(bits));
-                    if constexpr (Stamps != nullptr)
+                    if constexpr (Lighting::kStamps)
                         if (bits == stepLanes) {
                             if (list.state != &ds || list.count == StampList::kCapacity) {
-                                list.flush(Stamps);
+                                list.flush(&Lighting::stamps);
                                 list.state = &ds;
                             }
                             list.stamps[list.count] = &st;
                             list.tris[list.count++] = &t;
                             break;
                         }
-                    if constexpr (Shade == nullptr)
+                    if constexpr (Lighting::kOwn)
                         if (bits == stepLanes) {
                             if (ds.perspective)
                                 lightStep<L, true>(t, ds.shade, st, lane, b1, b2);
@@ -447,10 +450,10 @@ uint64_t resolveDeferred(const TileJob& tile, PendingBits pending, const PhongSt
                             break;
                         }
                     if (queue.state != &ds) {
-                        lightQueued<L, Shade>(queue);
+                        lightQueued<L, Lighting>(queue);
                         queue.state = &ds;
                     }
-                    if (queue.fragments + W > Q::kCapacity) lightQueued<L, Shade>(queue);
+                    if (queue.fragments + W > Q::kCapacity) lightQueued<L, Lighting>(queue);
                     // The barycentrics packed (two permutes, not one per varying).
                     const auto pack = L::compressing(bits);
                     const F p1 = L::permute(b1, pack), p2 = L::permute(b2, pack);
@@ -470,8 +473,8 @@ uint64_t resolveDeferred(const TileJob& tile, PendingBits pending, const PhongSt
             }
         }
     }
-    lightQueued<L, Shade>(queue);
-    if constexpr (Stamps != nullptr) list.flush(Stamps);
+    lightQueued<L, Lighting>(queue);
+    if constexpr (Lighting::kStamps) list.flush(&Lighting::stamps);
     return lit;
 }
 
@@ -493,8 +496,7 @@ template <class L> void fillLazyPlanes(const TileJob& tile) {
         }
 }
 
-template <class L, ShadeFn Shade, StampFn Stamps>
-FragmentCounts renderTileKernel(const TileJob& tile) {
+template <class L, class Lighting> FragmentCounts renderTileKernel(const TileJob& tile) {
     // A tile's triangles are a sparse, ascending subset of the frame's: each one's record
     // (several cache lines) would be a miss to memory where small triangles are many, so the
     // records a few triangles ahead are fetched while this one is drawn.
@@ -519,6 +521,6 @@ FragmentCounts renderTileKernel(const TileJob& tile) {
         counts.written += borders ? drawTriangleState<L, kRasterEdges>(t, index, ds, tile, pending)
                                   : drawTriangleState<L, 3>(t, index, ds, tile, pending);
     }
-    if (phong.count > 0) counts.lit = resolveDeferred<L, Shade, Stamps>(tile, pending, phong);
+    if (phong.count > 0) counts.lit = resolveDeferred<L, Lighting>(tile, pending, phong);
     return counts;
 }
