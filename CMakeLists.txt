@@ -67,10 +67,10 @@ endif()
 # The AVX-512 lighting needs its flags even under GZ_NATIVE on a CPU without AVX-512 (the
 # dispatch never runs it there).
 target_compile_options(gz_kernels_avx512 PRIVATE -mavx2 -mfma -mavx512f)
-# GCC 12 reads its own _mm512_undefined_ps (`__m512 __Y = __Y;`, behind the 256-to-512-bit
-# casts) as maybe uninitialized.
+# GCC 12 reads its own _mm512_undefined_* (`__m512 __Y = __Y;`, the pass-through operand of
+# the unmasked AVX-512 intrinsics) as uninitialized.
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
-    target_compile_options(gz_kernels_avx512 PRIVATE -Wno-maybe-uninitialized)
+    target_compile_options(gz_kernels_avx512 PRIVATE -Wno-uninitialized -Wno-maybe-uninitialized)
 endif()
 
 # --- The engine (no image or mesh-file I/O: unit tests link only this) -------------------------
