@@ -46,11 +46,8 @@ void lightPair(const TriSetup& t0, StampData& s0, const TriSetup& t1, StampData&
         const F v0 = both(t0.v0, t1.v0, k), d1 = both(t0.d1, t1.d1, k), d2 = both(t0.d2, t1.d2, k);
         return L::madd(b2, d2, L::madd(b1, d1, v0));
     };
-    F r = field(kR), g = field(kG), b = field(kB);
-    F ex(0.f), ey(0.f), ez(0.f);
-    if constexpr (Perspective) ex = field(kEx), ey = field(kEy), ez = field(kEz);
-    shadeFragment<L, Perspective>(sp, field(kNx), field(kNy), field(kNz), ex, ey, ez, r, g, b);
-    const F a = field(kA);
+    F r, g, b, a;
+    shadeVaryings<L, Perspective>(sp, field, r, g, b, a);
     const auto put = [](float* p0, float* p1, __m512 v) {
         _mm256_store_ps(p1, _mm256_castpd_ps(_mm512_extractf64x4_pd(_mm512_castps_pd(v), 1)));
         _mm256_store_ps(p0, _mm512_castps512_ps256(v));

@@ -17,10 +17,10 @@ namespace gz::GZ_ISA {
 #endif
 
 // Lighting: who lights Phong fragments (raster.inl), and then the embedding API's kernel too.
-template <class L, SetupDone (*Setup)(const SetupJob&), class Lighting = OwnLighting>
+template <class L, SetupDone (*Setup)(const SetupJob&), class Lighting = OwnLighting<L>>
 const Kernels& kernelTable() {
-    static const Kernels table{&vertexKernel<L>, &renderTileKernel<L, Lighting>,
-                               Lighting::kOwn ? &shadeKernel<L> : &Lighting::shade, Setup};
+    static const Kernels table{&vertexKernel<L>, &renderTileKernel<L, Lighting>, &Lighting::shade,
+                               Setup};
     return table;
 }
 

@@ -13,8 +13,8 @@
 // the pixel's pending bit; a Color fragment clears it. Without blending a pixel's color is that
 // of its last fragment, and lighting is a function of that fragment alone, so lighting only the
 // pending pixels at the end gives every bit the immediate lighting would: resolveDeferred
-// interpolates their varyings, packs them into a FragmentQueue, which normalizes and lights
-// them on full vectors, and stores them back.
+// interpolates their varyings and lights whole stamps in place, and packs the rest into a
+// FragmentQueue, which lights them on full vectors and spreads them back.
 
 // Up to five half-planes per triangle and tile: the three edges and the frame's right and bottom
 // borders, which matter only where stamps reach past the frame (its width is not a multiple of
@@ -70,13 +70,13 @@ template <class L> struct FragmentQueue {
     int fragments = 0, steps = 0;
 };
 
-// Who lights Phong fragments: OwnLighting, this build's own lanes L, or a policy of the same
-// shape calling another build's kernels (kernels_avx2.cpp's for the avx512 level): shade(), the
-// embedding API's kernel, on the queue's arrays, and with kStamps, stamps() on whole stamps.
+// Who lights Phong fragments: shade(), the embedding API's kernel, on the queue's arrays, and
+// with kStamps, stamps() on whole stamps. OwnLighting is this build's lanes L (whole stamps lit
+// in place by lightStep); kernels_avx2.cpp's policies for the avx512 level call another build.
 using StampFn = void (*)(const StampLightJob&);
-struct OwnLighting {
+template <class L> struct OwnLighting {
     static constexpr bool kOwn = true, kStamps = false;
-    static void shade(const ShadeJob&) {}
+    static void shade(const ShadeJob& job) { shadeKernel<L>(job); }
     static void stamps(const StampLightJob&) {}
 };
 
@@ -95,45 +95,23 @@ struct StampList {
     }
 };
 
-template <class L, bool Perspective> void lightInLanes(FragmentQueue<L>& q) {
-    using F = typename L::F;
-    const ShadeParams& sp = q.state->shade;
-    for (int i = 0; i < q.fragments; i += L::size) {
-        const auto field = [&](int k) { return L::load(q.v[k] + i); };
-        F r = field(kR), g = field(kG), bl = field(kB);
-        F ex(0.f), ey(0.f), ez(0.f); // queued only under perspective
-        if constexpr (Perspective) ex = field(kEx), ey = field(kEy), ez = field(kEz);
-        shadeFragment<L, Perspective>(sp, field(kNx), field(kNy), field(kNz), ex, ey, ez, r, g, bl);
-        L::store(q.v[kR] + i, r);
-        L::store(q.v[kG] + i, g);
-        L::store(q.v[kB] + i, bl);
-    }
-}
-
 // Lights the queued fragments and spreads them back to their stamps.
 template <class L, class Lighting> void lightQueued(FragmentQueue<L>& q) {
     using F = typename L::F;
     using Q = FragmentQueue<L>;
     if (q.steps == 0) return;
     // The last vector's lanes past the last fragment are lit too, and dropped: zeros there, up
-    // to the lighting's width (Shade's lanes may be wider than L's; its scalar twin's are 1),
-    // and at least one L vector, which the spread below loads.
+    // to the lighting's width (another build's lanes may be wider than L's; a scalar twin's are
+    // 1), and at least one L vector, which the spread below loads.
     constexpr int width = !Lighting::kOwn && L::size > 1 ? Q::kPad : L::size;
     const int whole = (q.fragments + width - 1) / width * width;
     for (int k = 0; k < kVaryings; ++k)
         for (int i = q.fragments; i < whole || i < q.fragments + L::size; i += L::size)
             L::storeu(q.v[k] + i, F(0.f));
-    if constexpr (Lighting::kOwn) {
-        if (q.state->perspective)
-            lightInLanes<L, true>(q);
-        else
-            lightInLanes<L, false>(q);
-    } else {
-        const ShadeJob job{q.v[kNx], q.v[kNy], q.v[kNz],      q.v[kEx],       q.v[kEy],
-                           q.v[kEz], q.v[kR],  q.v[kG],       q.v[kB],        q.v[kR],
-                           q.v[kG],  q.v[kB],  size_t(whole), q.state->shade, q.state->perspective};
-        Lighting::shade(job);
-    }
+    // In place: every fragment's outputs overwrite its own inputs only.
+    Lighting::shade(ShadeJob{q.v[kNx], q.v[kNy], q.v[kNz], q.v[kEx], q.v[kEy], q.v[kEz], q.v[kR],
+                             q.v[kG], q.v[kB], q.v[kR], q.v[kG], q.v[kB], size_t(whole),
+                             q.state->shade, q.state->perspective});
     for (int step = 0, at = 0; step < q.steps; ++step) {
         const unsigned bits = q.bits[step];
         const auto mask = L::fromBits(bits);
@@ -359,16 +337,13 @@ uint64_t drawTriangleState(const TriSetup& t, uint32_t index, const DrawStateK& 
 template <class L, bool Perspective>
 void lightStep(const TriSetup& t, const ShadeParams& sp, StampData& st, int lane, typename L::F b1,
                typename L::F b2) {
-    using F = typename L::F;
-    const auto field = [&](int k) { return interpolate<L>(t, k, b1, b2); };
-    F r = field(kR), g = field(kG), b = field(kB);
-    F ex(0.f), ey(0.f), ez(0.f);
-    if constexpr (Perspective) ex = field(kEx), ey = field(kEy), ez = field(kEz);
-    shadeFragment<L, Perspective>(sp, field(kNx), field(kNy), field(kNz), ex, ey, ez, r, g, b);
+    typename L::F r, g, b, a;
+    shadeVaryings<L, Perspective>(
+        sp, [&](int k) { return interpolate<L>(t, k, b1, b2); }, r, g, b, a);
     L::store(st.r + lane, r);
     L::store(st.g + lane, g);
     L::store(st.b + lane, b);
-    L::store(st.a + lane, field(kA));
+    L::store(st.a + lane, a);
 }
 
 // The Phong draw states of a tile's triangles, for resolveDeferred's passes.

@@ -229,6 +229,19 @@ inline void shadeFragment(const ShadeParams& sp, typename L::F nx, typename L::F
     lightPhong<L, Perspective>(sp, nx, ny, nz, vx, vy, vz, r, g, b);
 }
 
+// A fragment's lit r, g, b and its alpha from its varyings, field(k) for each Varying k (read
+// in this order): the tile kernel's in-place lighting of whole stamps, at every width.
+template <class L, bool Perspective, class Field>
+inline void shadeVaryings(const ShadeParams& sp, const Field& field, typename L::F& r,
+                          typename L::F& g, typename L::F& b, typename L::F& a) {
+    using F = typename L::F;
+    r = field(kR), g = field(kG), b = field(kB);
+    F ex(0.f), ey(0.f), ez(0.f);
+    if constexpr (Perspective) ex = field(kEx), ey = field(kEy), ez = field(kEz);
+    shadeFragment<L, Perspective>(sp, field(kNx), field(kNy), field(kNz), ex, ey, ez, r, g, b);
+    a = field(kA);
+}
+
 // The embedding API: shade job.count fragments; whole vectors first, then the remaining
 // fragments with the scalar twin (bit-identical, so the split does not show).
 template <class L, bool Perspective>
