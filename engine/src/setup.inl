@@ -39,8 +39,10 @@ inline D rint(D v) {
     const D magic = splat(6755399441055744.0); // 1.5 * 2^52
     return sub(add(v, magic), magic);
 }
+// v / 256, exactly: a multiply by the power of two 2^-8 (a division takes several times as long).
+inline D div256(D v) { return mul(v, splat(1.0 / 256.0)); }
 // floorDiv(v, 256) of setup.cpp for integer-valued v: v / 256 is exact, then floor.
-inline D floorDiv256(D v) { return _mm256_floor_pd(div(v, splat(256.0))); }
+inline D floorDiv256(D v) { return _mm256_floor_pd(div256(v)); }
 
 // PlaneBasis::of of setup.cpp, lane by lane.
 struct Basis {
@@ -64,17 +66,20 @@ inline SetupDone setupKernel(const SetupJob& job) {
         const size_t lanes = job.count - g < 4 ? job.count - g : 4;
         // Clip positions of corner k, component c (x, y, z, w), lane j; a short group repeats
         // its last triangle.
-        alignas(16) float in[3][4][4];
+        // (Inserted lane by lane into registers: four scalar stores read back as one vector
+        // would stall on store forwarding.)
+        size_t vi[3][4];
         for (size_t j = 0; j < 4; ++j) {
             const size_t t = job.first + g + (j < lanes ? j : lanes - 1);
-            for (int k = 0; k < 3; ++k) {
-                const size_t vi = job.indices ? job.indices[3 * t + k] : 3 * t + k;
-                for (int c = 0; c < 4; ++c) in[k][c][j] = job.clip[c][vi];
-            }
+            for (int k = 0; k < 3; ++k) vi[k][j] = job.indices ? job.indices[3 * t + k] : 3 * t + k;
         }
         D p[3][4];
         for (int k = 0; k < 3; ++k)
-            for (int c = 0; c < 4; ++c) p[k][c] = _mm256_cvtps_pd(_mm_load_ps(in[k][c]));
+            for (int c = 0; c < 4; ++c) {
+                const float* plane = job.clip[c];
+                p[k][c] = _mm256_cvtps_pd(_mm_setr_ps(plane[vi[k][0]], plane[vi[k][1]],
+                                                      plane[vi[k][2]], plane[vi[k][3]]));
+            }
 
         // Inside every clip plane (ClipPlanes::distance >= 0), corner by corner.
         D inside = _mm256_castsi256_pd(_mm256_set1_epi64x(-1));
@@ -137,10 +142,11 @@ inline SetupDone setupKernel(const SetupJob& job) {
         }
 
         // Planes relative to the snapped corner 0.
+        static_assert(limits::kSubPixel == 256);
         D x[3], y[3];
         for (int k = 0; k < 3; ++k) {
-            x[k] = div(X[k], splat(limits::kSubPixel));
-            y[k] = div(Y[k], splat(limits::kSubPixel));
+            x[k] = div256(X[k]);
+            y[k] = div256(Y[k]);
         }
         Basis basis{sub(x[1], x[0]), sub(y[1], y[0]), sub(x[2], x[0]), sub(y[2], y[0]), zero};
         basis.invDet = div(splat(1.0), sub(mul(basis.dx1, basis.dy2), mul(basis.dx2, basis.dy1)));
