@@ -273,7 +273,10 @@ uint64_t drawTriangle(const TriSetup& t, uint32_t index, const TileJob& tile,
                 I edge = edgeAt[0][step];
                 for (int e = 1; e < Edges; ++e) edge = edge | edgeAt[e][step];
                 auto mask = L::nonNegative(edge);
-                if (!L::any(mask)) continue;
+                // With the depth test, one branch on coverage and depth together (a separate
+                // one on coverage alone made the teapot's raster 10% slower).
+                if constexpr (!DepthTest)
+                    if (!L::any(mask)) continue;
 
                 const F fx = columnAt[step] - refX;
                 F depth = planeAt<L>(t.depth, depthRow[step], fx);
