@@ -1,4 +1,5 @@
-// The vertex stage alone, and setup + raster by triangle size, scalar twin vs wide lanes.
+// The vertex stage alone, and setup + raster by triangle size, scalar twin vs wide lanes; the
+// frame read back as an image.
 #include <gz/gz.h>
 
 #include "kernels.h"
@@ -83,8 +84,34 @@ void setupRaster(benchmark::State& state, gz::Backend backend) {
         benchmark::Counter(double(s.fragments), benchmark::Counter::kIsRate);
 }
 
+// A 1920x1080 frame, every tile drawn (two triangles cover it), read back by toImage() (the
+// tiled planes to a linear RGBA image) and depthImage(): pixels/s, on 1 thread and on all.
+void readBack(benchmark::State& state, bool depth) {
+    const int W = 1920, H = 1080;
+    gz::Options o;
+    o.threads = int(state.range(0));
+    gz::Gz gz(o);
+    gz.initFrameSize(W, H);
+    gz.orthographic(0, W, 0, H, -1, 1);
+    gz::Mesh quad;
+    const float x[6] = {0, W, W, 0, W, 0}, y[6] = {0, 0, H, 0, H, H};
+    for (int k = 0; k < 6; ++k) quad.addVertex(x[k], y[k], 0, 0, 0, 1, x[k] / W, y[k] / H, 0.5f, 1);
+    gz.drawMesh(quad);
+    gz.finish();
+    for (auto _ : state) {
+        if (depth)
+            benchmark::DoNotOptimize(gz.depthImage());
+        else
+            benchmark::DoNotOptimize(gz.toImage());
+    }
+    state.counters["pixels/s"] =
+        benchmark::Counter(double(W) * H * double(state.iterations()), benchmark::Counter::kIsRate);
+}
+
 } // namespace
 
+BENCHMARK_CAPTURE(readBack, image, false)->Arg(1)->Arg(0)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(readBack, depth, true)->Arg(1)->Arg(0)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(vertexStage, scalar, gz::Backend::Scalar, false);
 BENCHMARK_CAPTURE(vertexStage, simd, gz::Backend::Simd, false);
 BENCHMARK_CAPTURE(vertexStage, scalar_gouraud3, gz::Backend::Scalar, true);

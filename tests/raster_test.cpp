@@ -916,6 +916,44 @@ TEST_P(RasterTest, RowZeroIsTop) {
     EXPECT_EQ(d[21 * W + 20], -1.f);
 }
 
+// The tiled frame read back pixel by pixel: on 133x70 (three tiles by two, the last ones partial,
+// and stamps cut by the right and bottom borders), a quad over x < 70 whose colors ramp with x
+// and y puts a different color in every pixel, so any pixel read from a wrong lane, stamp or
+// tile shows; the third column of tiles is never drawn (it holds the clear values lazily).
+TEST_P(RasterTest, ReadBackPlacesEveryPixel) {
+    const int W = 133, H = 70, covered = 70;
+    pixelSpace(W, H);
+    gz().clearColor({0.25f, 0.5f, 0.75f, 1});
+    gz().clearDepth(-0.5f);
+    gz().clear();
+    gz().enable(GZ_DEPTH_TEST);
+    Mesh quad;
+    const float x[6] = {0, covered, covered, 0, covered, 0}, y[6] = {0, 0, H, 0, H, H};
+    for (int k = 0; k < 6; ++k)
+        quad.addVertex(x[k], y[k], 0.25f, 0, 0, 1, x[k] / W, y[k] / H, 0.5f, 1);
+    gz().drawMesh(quad);
+    const Image im = gz().toImage();
+    const std::vector<float> d = gz().depthImage();
+    ASSERT_EQ(im.width(), W);
+    ASSERT_EQ(im.height(), H);
+    ASSERT_EQ(d.size(), size_t(W) * H);
+    for (int py = 0; py < H; ++py)
+        for (int px = 0; px < W; ++px) {
+            const glm::vec4 c = rgba(im, px, py);
+            const float z = d[size_t(py) * W + px];
+            if (px < covered) { // object y = H - screen y; colors 1/133 and 1/70 apart
+                EXPECT_NEAR(c.r, (px + 0.5f) / W, 1e-4f) << px << "," << py;
+                EXPECT_NEAR(c.g, (H - (py + 0.5f)) / H, 1e-4f) << px << "," << py;
+                EXPECT_EQ(c.b, 0.5f);
+                EXPECT_EQ(c.a, 1.f);
+                EXPECT_NEAR(z, 0.25f, 1e-6f) << px << "," << py;
+            } else {
+                EXPECT_EQ(c, glm::vec4(0.25f, 0.5f, 0.75f, 1)) << px << "," << py;
+                EXPECT_EQ(z, -0.5f) << px << "," << py;
+            }
+        }
+}
+
 // --- 6. Perspective-correct interpolation ------------------------------------------------------
 
 // gluPerspective(90, a = 99/61, 0.5, 10) on 99x61: x_ndc = x / (a (-z)), y_ndc = y / (-z).

@@ -14,6 +14,7 @@
 namespace gz {
 
 using limits::kStampH;
+using limits::kStampSize;
 using limits::kStampsPerTile;
 using limits::kStampsPerTileRow;
 using limits::kStampW;
@@ -193,45 +194,59 @@ void Frame::clear(bool color, bool depth, const float rgba[4], float depthValue)
     for (uint8_t& l : lazy_) l |= planes;
 }
 
-// The stamp holding pixel (x, y), the pixel's lane in it (simd/lanes.h kStampLaneX/Y) and the
-// tile.
-const StampData& Frame::stampAt(int x, int y, int& lane, size_t& tile) const {
-    tile = size_t(y >> kTileOrder) * tilesX_ + (x >> kTileOrder);
-    const int lx = x & (kTileSize - 1), ly = y & (kTileSize - 1);
-    const int sx = lx % kStampW, sy = ly % kStampH;
-    lane = (sx >> 1) * 4 + sy * 2 + (sx & 1);
-    return stamps_[tile * kStampsPerTile + size_t(ly / kStampH) * kStampsPerTileRow + lx / kStampW];
+// Calls f(x, y, plane index, lazy) for every pixel of the frame, tile by tile in parallel (in
+// rows of the image instead, across the tiles, the image took 1.6 times as long on one thread).
+// The pixel's stamp plane index is stamp * kStampSize + lane (simd/lanes.h kStampLaneX/Y), so
+// stamps_[i / kStampSize] holds its values at lane i % kStampSize.
+template <class F> void Frame::forEachPixel(tbb::task_arena& arena, LazyPlane plane, F&& f) const {
+    arena.execute([&] {
+        tbb::parallel_for(size_t(0), bins_.size(), [&](size_t tile) {
+            const int tx = int(tile % tilesX_) * kTileSize, ty = int(tile / tilesX_) * kTileSize;
+            const int w = std::min(kTileSize, width_ - tx), h = std::min(kTileSize, height_ - ty);
+            const bool lazyTile = lazy(tile, plane);
+            for (int ly = 0; ly < h; ++ly) {
+                const size_t row =
+                    (tile * kStampsPerTile + size_t(ly / kStampH) * kStampsPerTileRow) *
+                        kStampSize +
+                    size_t(ly % kStampH) * 2;
+                for (int lx = 0; lx < w; ++lx) {
+                    // Lane (sx / 2) * 4 + sy * 2 + sx % 2 of stamp lx / kStampW.
+                    const int sx = lx % kStampW;
+                    const size_t at =
+                        row + size_t(lx / kStampW) * kStampSize + size_t((sx >> 1) * 4 + (sx & 1));
+                    f(tx + lx, ty + ly, at, lazyTile);
+                }
+            }
+        });
+    });
 }
 
-Image Frame::resolve() const {
+Image Frame::resolve(tbb::task_arena& arena) const {
     Image img(width_, height_);
-    for (int y = 0; y < height_; ++y)
-        for (int x = 0; x < width_; ++x) {
-            int lane;
-            size_t tile;
-            const StampData& s = stampAt(x, y, lane, tile);
-            float* p = img.pixel(x, y);
-            if (lazy(tile, kLazyColor)) {
-                std::copy(clearRgba_, clearRgba_ + 4, p);
-                continue;
-            }
-            p[0] = s.r[lane];
-            p[1] = s.g[lane];
-            p[2] = s.b[lane];
-            p[3] = s.a[lane];
+    const StampData* stamps = stamps_.data();
+    forEachPixel(arena, kLazyColor, [&](int x, int y, size_t at, bool lazyTile) {
+        float* p = img.pixel(x, y);
+        if (lazyTile) {
+            std::copy(clearRgba_, clearRgba_ + 4, p);
+            return;
         }
+        const StampData& s = stamps[at / kStampSize];
+        const size_t lane = at % kStampSize;
+        p[0] = s.r[lane];
+        p[1] = s.g[lane];
+        p[2] = s.b[lane];
+        p[3] = s.a[lane];
+    });
     return img;
 }
 
-std::vector<float> Frame::resolveDepth() const {
+std::vector<float> Frame::resolveDepth(tbb::task_arena& arena) const {
     std::vector<float> d(size_t(width_) * height_);
-    for (int y = 0; y < height_; ++y)
-        for (int x = 0; x < width_; ++x) {
-            int lane;
-            size_t tile;
-            const StampData& s = stampAt(x, y, lane, tile);
-            d[size_t(y) * width_ + x] = lazy(tile, kLazyDepth) ? clearDepth_ : s.d[lane];
-        }
+    const StampData* stamps = stamps_.data();
+    forEachPixel(arena, kLazyDepth, [&](int x, int y, size_t at, bool lazyTile) {
+        d[size_t(y) * width_ + x] =
+            lazyTile ? clearDepth_ : stamps[at / kStampSize].d[at % kStampSize];
+    });
     return d;
 }
 

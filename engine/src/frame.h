@@ -63,13 +63,15 @@ class Frame {
     // fills them, in the parallel render pass, right before the tile's triangles); tiles no
     // triangle touches are never written, and resolve reads the clear values for them.
     void clear(bool color, bool depth, const float rgba[4], float depthValue);
-    Image resolve() const;
-    std::vector<float> resolveDepth() const;
+    // The frame as a linear image, and its depth (row-major, row 0 at the top), converted tile
+    // by tile in parallel.
+    Image resolve(tbb::task_arena& arena) const;
+    std::vector<float> resolveDepth(tbb::task_arena& arena) const;
 
   private:
+    template <class F> void forEachPixel(tbb::task_arena& arena, LazyPlane plane, F&& f) const;
     void releasePending(); // drops the pending triangles, their bins and states
     bool lazy(size_t tile, LazyPlane plane) const { return (lazy_[tile] & plane) != 0; }
-    const StampData& stampAt(int x, int y, int& lane, size_t& tile) const;
 
     int width_ = 0, height_ = 0, tilesX_ = 0, tilesY_ = 0;
     // Default-initialized: resizing writes nothing (a new frame's tiles hold their clear values

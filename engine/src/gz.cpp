@@ -374,13 +374,13 @@ void Gz::finish() { impl_->finish(); }
 Image Gz::toImage() {
     if (!impl_->st.frameReady) throw Error("toImage before initFrameSize");
     impl_->finish();
-    return impl_->frame.resolve();
+    return impl_->frame.resolve(impl_->arena);
 }
 
 std::vector<float> Gz::depthImage() {
     if (!impl_->st.frameReady) throw Error("depthImage before initFrameSize");
     impl_->finish();
-    return impl_->frame.resolveDepth();
+    return impl_->frame.resolveDepth(impl_->arena);
 }
 
 FrameStats Gz::stats() {
