@@ -272,7 +272,8 @@ constexpr float kClearRgba[4] = {0.125f, 0.25f, 0.375f, 0.5f}, kClearDepth = -3.
 
 // `lazy`: the LazyPlane bits the kernel fills with kClearRgba and kClearDepth first.
 TileRun runTile(const Kernels& k, const TriList& tris, const DrawStateK& ds,
-                const std::vector<StampData>& initial, int frameW, int frameH, uint8_t lazy = 0) {
+                const std::vector<StampData>& initial, int frameW, int frameH, uint8_t lazy = 0,
+                bool keepHidden = false) {
     TileRun run{initial, 0};
     std::vector<const TriSetup*> order(tris.size());
     for (size_t i = 0; i < order.size(); ++i) order[i] = &tris[i];
@@ -286,7 +287,8 @@ TileRun runTile(const Kernels& k, const TriList& tris, const DrawStateK& ds,
                 &ds,
                 lazy,
                 {kClearRgba[0], kClearRgba[1], kClearRgba[2], kClearRgba[3]},
-                kClearDepth};
+                kClearDepth,
+                keepHidden};
     simd::FlushDenormals ftz;
     run.written = k.renderTile(job).written;
     return run;
@@ -363,6 +365,75 @@ TEST(RasterKernel, WideEqualsScalarOnRandomTriangles) {
     }
 }
 
+// The tile kernel skips the triangles the depth test rejects at every pixel (raster.inl
+// DepthBounds): the same bits and fragment counts as drawing them all (TileJob::keepHidden). An
+// occluder flat on the left of the tile (where a block's bound is its depth, so triangles ulps
+// in front of it are the closest calls) and tilted on the right, then small and large
+// triangles from 2 ulps behind it to 4 in front (corner by corner, some crossing it, or all
+// corners alike), over cleared and over drawn depths, with lazy and filled depth planes. (A
+// margin of the bound 2^-22 too small, or a block row or column left out, fails it.)
+TEST(RasterKernel, SkippingHiddenTrianglesChangesNoBit) {
+    const int W = 61, H = 58;
+    std::mt19937 rng(31);
+    std::uniform_real_distribution<float> ux(-1.f, 1.f), size(0.01f, 0.6f), u(-1.f, 1.f);
+    // NDC x, y and the occluder's z_ndc there (API depth = -z_ndc at w = 1).
+    const auto occluderZ = [](float x, float y) {
+        return x < 0.2f ? -0.3f : -0.3f - 0.04f * (x - 0.2f) + 0.02f * y;
+    };
+    std::vector<std::array<float, 3>> corners;
+    const float ox[12] = {-1, 0.2f, 0.2f, -1, 0.2f, -1, 0.2f, 1, 1, 0.2f, 1, 0.2f};
+    const float oy[12] = {-1, -1, 1, -1, 1, 1, -1, -1, 1, -1, 1, 1};
+    for (int k = 0; k < 12; ++k) corners.push_back({ox[k], oy[k], occluderZ(ox[k], oy[k])});
+    for (int i = 0; i < 400; ++i) {
+        const float cx = ux(rng), cy = ux(rng), r = i % 10 == 0 ? 4 * size(rng) : size(rng);
+        const int offset = int(rng() % 7) - 2; // every other triangle: one offset for all corners
+        for (int k = 0; k < 3; ++k) {
+            const float x = std::clamp(cx + r * u(rng), -1.f, 1.f);
+            const float y = std::clamp(cy + r * u(rng), -1.f, 1.f);
+            const float z0 = occluderZ(x, y), ulp = std::nextafter(z0, 1.f) - z0;
+            const int ulps = i % 2 ? offset : int(rng() % 7) - 2;
+            corners.push_back({x, y, z0 - float(ulps) * ulp}); // nearer: lower z
+        }
+    }
+    const size_t n = corners.size();
+    std::vector<std::vector<float>> planes(kVertexOut, std::vector<float>(n));
+    std::mt19937 colors(5);
+    std::uniform_real_distribution<float> c(0.f, 1.f);
+    for (size_t v = 0; v < n; ++v) {
+        planes[kOutCx][v] = corners[v][0], planes[kOutCy][v] = corners[v][1];
+        planes[kOutCz][v] = corners[v][2], planes[kOutCw][v] = 1.f;
+        for (int k = 0; k < kVaryings; ++k) planes[kOutVaryings + k][v] = c(colors);
+    }
+    const float* ptrs[kVertexOut];
+    for (int p = 0; p < kVertexOut; ++p) ptrs[p] = planes[p].data();
+    TriList tris;
+    setupTriangles(ptrs, nullptr, 0, n / 3, {W, H, 0}, tris);
+    ASSERT_GT(tris.size(), 300u);
+    LightK light{0.6f, 0, 0.8f, 0.3f, 0.3f, 0.3f, 0.6f, 0.6f, 0.6f};
+    const ShadeParams sp{&light, 1, 0.1f, 12.f};
+    std::vector<StampData> cleared(limits::kStampsPerTile), drawn(limits::kStampsPerTile);
+    for (size_t s = 0; s < drawn.size(); ++s)
+        for (int k = 0; k < 8; ++k) {
+            cleared[s].d[k] = -1.f, cleared[s].r[k] = cleared[s].g[k] = 0.25f;
+            cleared[s].b[k] = cleared[s].a[k] = 0.25f;
+            drawn[s] = cleared[s];
+            drawn[s].d[k] = s % 3 == 0 ? 0.5f : -1.f; // some stamps nearer than everything
+        }
+    for (const IsaKernels& isa : isaLevels())
+        for (const Kernels* k : {isa.wide, isa.scalar})
+            for (const DrawStateK& ds : {DrawStateK{sp, FragMode::Color, true, false},
+                                         DrawStateK{sp, FragMode::Phong, true, true}})
+                for (const std::vector<StampData>* initial : {&cleared, &drawn})
+                    for (uint8_t lazy : {uint8_t(0), uint8_t(kLazyDepth)}) {
+                        const TileRun skip = runTile(*k, tris, ds, *initial, W, H, lazy);
+                        const TileRun all = runTile(*k, tris, ds, *initial, W, H, lazy, true);
+                        EXPECT_TRUE(sameStamps(skip.stamps, all.stamps))
+                            << isa.name << " mode=" << int(ds.mode) << " lazy=" << int(lazy);
+                        EXPECT_EQ(skip.written, all.written) << isa.name;
+                        EXPECT_GT(all.written, 1500u) << isa.name;
+                    }
+}
+
 // Phong lighting waits for the end of the tile (raster.inl); rendering the triangles one tile
 // job each, so each one's fragments are lit before the next is drawn, must give the same bits.
 // The triangles mix four draw states (two light sets, Color, no depth test), first
@@ -388,7 +459,8 @@ TEST(RasterKernel, DeferredLightingEqualsLightingEachTriangleAtOnce) {
             for (int k = 0; k < 8; ++k) s.d[k] = -1.f, s.r[k] = s.g[k] = s.b[k] = s.a[k] = 0.25f;
         const auto job = [&](std::vector<StampData>& stamps, const TriSetup* const* order,
                              size_t count) {
-            return TileJob{stamps.data(), 0, 0, W, H, order, count, states.data(), 0, {}, 0.f};
+            return TileJob{stamps.data(), 0, 0,  W,   H,    order, count,
+                           states.data(), 0, {}, 0.f, false};
         };
         std::vector<const TriSetup*> order(tris.size());
         for (size_t i = 0; i < order.size(); ++i) order[i] = &tris[i];

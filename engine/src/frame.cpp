@@ -172,7 +172,8 @@ FragmentCounts Frame::render(const Kernels& kernels, tbb::task_arena& arena) {
                                     states_.data(),
                                     lazy_[tile],
                                     {clearRgba_[0], clearRgba_[1], clearRgba_[2], clearRgba_[3]},
-                                    clearDepth_};
+                                    clearDepth_,
+                                    false};
                         const FragmentCounts counts = kernels.renderTile(job);
                         local.written += counts.written;
                         local.lit += counts.lit;

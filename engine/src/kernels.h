@@ -120,6 +120,9 @@ struct TileJob {
     const DrawStateK* states;
     uint8_t lazy;                   // LazyPlane bits: the kernel fills these planes first
     float clearRgba[4], clearDepth; // with these values
+    // Draw every triangle, also those the depth test rejects at every pixel (raster.inl
+    // DepthBounds skips them otherwise): for tests, the same bits either way.
+    bool keepHidden;
 };
 
 // Whole stamps (raster.inl: all 8 pixels pending Phong fragments, each stamp's of one triangle)

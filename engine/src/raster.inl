@@ -137,6 +137,107 @@ struct PendingBits {
     uint8_t stamp[limits::kStampsPerTile];
 };
 
+// A lower bound of the stored depth in each 8x8-pixel block of a tile, to skip triangles that
+// the depth test would reject at every pixel (in a closed mesh drawn in any order, 40-55% of a
+// tile's triangles were: the back faces drawn after the front ones, and what they hide). A
+// fragment passes only if its depth is greater than the stored one, so stored depths only rise
+// and a bound once taken stays a bound; `stale` marks the blocks written since, whose bound is
+// taken again before it fails a triangle.
+struct DepthBounds {
+    static constexpr int kBlock = 8; // pixels a side
+    static constexpr int kPerRow = limits::kTileSize / kBlock;
+    static constexpr int kStampRows = kBlock / limits::kStampH,
+                         kStampColumns = kBlock / limits::kStampW;
+    static_assert(kPerRow * kPerRow == 64, "one bit per block in `stale`");
+    float min[kPerRow * kPerRow];
+    uint64_t stale;
+    bool off; // TileJob::keepHidden
+
+    // The least depth of block b now (a NaN depth rejects every fragment: min keeps the other
+    // operand, so it is left out).
+    template <class L> void take(const StampData* stamps, int b) {
+        using F = typename L::F;
+        F m(INFINITY);
+        const int row0 = b / kPerRow * kStampRows, column0 = b % kPerRow * kStampColumns;
+        for (int r = 0; r < kStampRows; ++r)
+            for (int c = 0; c < kStampColumns; ++c) {
+                const float* d = stamps[(row0 + r) * limits::kStampsPerTileRow + column0 + c].d;
+                for (int lane = 0; lane < limits::kStampSize; lane += L::size)
+                    m = L::min(L::load(d + lane), m);
+            }
+        alignas(64) float lanes[L::size];
+        L::store(lanes, m);
+        float least = lanes[0];
+        for (int j = 1; j < L::size; ++j) least = lanes[j] < least ? lanes[j] : least;
+        min[b] = least;
+        stale &= ~(uint64_t(1) << b);
+    }
+    // Marks the blocks of pixels [x0, x1] x [y0, y1] (relative to the tile, so >= 0) written.
+    void wrote(int x0, int y0, int x1, int y1) {
+        const unsigned first = unsigned(x0) / kBlock, count = unsigned(x1) / kBlock - first + 1;
+        const uint64_t row = ((uint64_t(1) << count) - 1) << first;
+        for (unsigned by = unsigned(y0) / kBlock; by <= unsigned(y1) / kBlock; ++by)
+            stale |= row << (by * kPerRow);
+    }
+    // The triangle's box in the tile, relative to it.
+    static void box(const TriSetup& t, const TileJob& tile, int& x0, int& y0, int& x1, int& y1) {
+        x0 = int(maxI(t.minX - tile.x0, 0)), y0 = int(maxI(t.minY - tile.y0, 0));
+        x1 = int(minI(t.maxX - tile.x0, limits::kTileSize - 1));
+        y1 = int(minI(t.maxY - tile.y0, limits::kTileSize - 1));
+    }
+    void wrote(const TriSetup& t, const TileJob& tile) {
+        int x0, y0, x1, y1;
+        box(t, tile, x0, y0, x1, y1);
+        wrote(x0, y0, x1, y1);
+    }
+    // Whether the depth test rejects triangle t at every pixel of its box in the tile (out of
+    // line: the tile kernel's loop stays as short for the triangles it does not test).
+    template <class L> __attribute__((noinline)) bool hides(const TriSetup& t, const TileJob& tile);
+    // Whether depths up to `bound` fail the test in every block of pixels [x0, x1] x [y0, y1]
+    // (relative to the tile).
+    template <class L>
+    bool hides(const StampData* stamps, double bound, int x0, int y0, int x1, int y1) {
+        if (off) return false;
+        for (int by = y0 / kBlock; by <= y1 / kBlock; ++by)
+            for (int bx = x0 / kBlock; bx <= x1 / kBlock; ++bx) {
+                const int b = by * kPerRow + bx;
+                if (bound <= double(min[b])) continue;
+                if (!(stale >> b & 1)) return false;
+                take<L>(stamps, b);
+                if (!(bound <= double(min[b]))) return false;
+            }
+        return true;
+    }
+};
+
+// From how many pixels of its box in a tile a triangle is tested against the DepthBounds.
+inline constexpr int kDepthBoundsArea = DepthBounds::kBlock * DepthBounds::kBlock;
+
+// An upper bound of the depth plane's values at the pixels [x0, x1] x [y0, y1] as the raster
+// computes them (planeAt(planeRow)): its greatest value at a corner of the box, in double, plus
+// a margin for the float roundings (two, each within 2^-24 of a magnitude below the sum of the
+// terms' magnitudes). NaN where the plane is not finite (then nothing is skipped).
+inline double depthBound(const TriSetup& t, int x0, int y0, int x1, int y1) {
+    const double fx0 = double(x0) - t.refX, fx1 = double(x1) - t.refX;
+    const double fy0 = double(y0) - t.refY, fy1 = double(y1) - t.refY;
+    const double dx = t.depth.dx, dy = t.depth.dy, a0 = t.depth.a0;
+    const double xLo = dx * fx0, xHi = dx * fx1, yLo = dy * fy0, yHi = dy * fy1;
+    const double x = xLo > xHi ? xLo : xHi, y = yLo > yHi ? yLo : yHi;
+    const double ax =
+        __builtin_fabs(xLo) > __builtin_fabs(xHi) ? __builtin_fabs(xLo) : __builtin_fabs(xHi);
+    const double ay =
+        __builtin_fabs(yLo) > __builtin_fabs(yHi) ? __builtin_fabs(yLo) : __builtin_fabs(yHi);
+    return a0 + x + y + ((__builtin_fabs(a0) + ax + ay) * 0x1p-21 + 0x1p-124);
+}
+
+template <class L> bool DepthBounds::hides(const TriSetup& t, const TileJob& tile) {
+    int x0, y0, x1, y1;
+    box(t, tile, x0, y0, x1, y1);
+    if (x0 > x1 || y0 > y1) return false;
+    const double bound = depthBound(t, x0 + tile.x0, y0 + tile.y0, x1 + tile.x0, y1 + tile.y0);
+    return hides<L>(tile.stamps, bound, x0, y0, x1, y1);
+}
+
 template <class L, bool DepthTest, FragMode Mode, int Edges>
 uint64_t drawTriangle(const TriSetup& t, uint32_t index, const TileJob& tile,
                       PendingBits& pending) {
@@ -487,6 +588,11 @@ template <class L, class Lighting> FragmentCounts renderTileKernel(const TileJob
     for (size_t i = 0; i < kAhead && i < tile.count; ++i) prefetch(i);
     if (tile.lazy) fillLazyPlanes<L>(tile);
     PendingBits pending{};
+    DepthBounds bounds;
+    const bool cleared = tile.lazy & kLazyDepth; // else unknown depths: every bound taken first
+    for (float& m : bounds.min) m = cleared ? tile.clearDepth : -INFINITY;
+    bounds.stale = cleared ? 0 : ~uint64_t(0);
+    bounds.off = tile.keepHidden;
     PhongStates phong;
     FragmentCounts counts{};
     const bool borders = tile.frameW % limits::kStampW != 0 || tile.frameH % limits::kStampH != 0;
@@ -494,10 +600,16 @@ template <class L, class Lighting> FragmentCounts renderTileKernel(const TileJob
         if (i + kAhead < tile.count) prefetch(i + kAhead);
         const TriSetup& t = *tile.tris[i];
         const DrawStateK& ds = tile.states[t.state];
+        // Triangles whose box is smaller than a block cost less to draw than to test.
+        const bool big = (t.maxX - t.minX + 1) * (t.maxY - t.minY + 1) >= kDepthBoundsArea;
+        if (ds.depthTest && big && bounds.hides<L>(t, tile)) continue;
         if (ds.mode == FragMode::Phong) phong.add(&ds);
         const auto index = uint32_t(i);
-        counts.written += borders ? drawTriangleState<L, kRasterEdges>(t, index, ds, tile, pending)
-                                  : drawTriangleState<L, 3>(t, index, ds, tile, pending);
+        const uint64_t written =
+            borders ? drawTriangleState<L, kRasterEdges>(t, index, ds, tile, pending)
+                    : drawTriangleState<L, 3>(t, index, ds, tile, pending);
+        if (ds.depthTest && big && written != 0) bounds.wrote(t, tile);
+        counts.written += written;
     }
     if (phong.count > 0) counts.lit = resolveDeferred<L, Lighting>(tile, pending, phong);
     return counts;
