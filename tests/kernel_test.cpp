@@ -366,33 +366,48 @@ TEST(RasterKernel, WideEqualsScalarOnRandomTriangles) {
 }
 
 // The tile kernel skips the triangles the depth test rejects at every pixel (raster.inl
-// DepthBounds): the same bits and fragment counts as drawing them all (TileJob::keepHidden). An
-// occluder flat on the left of the tile (where a block's bound is its depth, so triangles ulps
-// in front of it are the closest calls) and tilted on the right, then small and large
+// DepthBounds): the same bits and fragment counts as drawing them all (TileJob::keepHidden), and
+// it does skip. The tile is the bottom-right one of a 125x122 frame (origin 64,64; 61x58 of it in
+// the frame). An occluder flat on its left (where a block's bound is its depth, so triangles
+// ulps in front of it are the closest calls) and tilted on its right, then three probes 1-3 ulps
+// in front of its flat part, and small and large
 // triangles from 2 ulps behind it to 4 in front (corner by corner, some crossing it, or all
-// corners alike), over cleared and over drawn depths, with lazy and filled depth planes. (A
-// margin of the bound 2^-22 too small, or a block row or column left out, fails it.)
+// corners alike) and well behind it, in three draw states (Color and Phong under the depth test,
+// Color without), over cleared and over drawn depths, with lazy and filled depth planes. (A margin
+// of the bound 2^-22 too small, or a block row or column left out, fails it.)
 TEST(RasterKernel, SkippingHiddenTrianglesChangesNoBit) {
-    const int W = 61, H = 58;
+    const int W = 125, H = 122, X0 = 64, Y0 = 64;
     std::mt19937 rng(31);
-    std::uniform_real_distribution<float> ux(-1.f, 1.f), size(0.01f, 0.6f), u(-1.f, 1.f);
-    // NDC x, y and the occluder's z_ndc there (API depth = -z_ndc at w = 1).
+    std::uniform_real_distribution<float> ux{float(X0), float(W)}, uy{float(Y0), float(H)};
+    std::uniform_real_distribution<float> size(0.3f, 18.f), u(-1.f, 1.f);
+    // Pixel coordinates and the occluder's z_ndc there (API depth = -z_ndc at w = 1).
     const auto occluderZ = [](float x, float y) {
-        return x < 0.2f ? -0.3f : -0.3f - 0.04f * (x - 0.2f) + 0.02f * y;
+        return x < 100 ? -0.3f : -0.3f - 0.004f * (x - 100) + 0.002f * (y - Y0);
     };
-    std::vector<std::array<float, 3>> corners;
-    const float ox[12] = {-1, 0.2f, 0.2f, -1, 0.2f, -1, 0.2f, 1, 1, 0.2f, 1, 0.2f};
-    const float oy[12] = {-1, -1, 1, -1, 1, 1, -1, -1, 1, -1, 1, 1};
+    struct Corner {
+        float x, y, z;
+    };
+    std::vector<Corner> corners;
+    const float ox[12] = {X0, 100, 100, X0, 100, X0, 100, W, W, 100, W, 100};
+    const float oy[12] = {Y0, Y0, H, Y0, H, H, Y0, Y0, H, Y0, H, H};
     for (int k = 0; k < 12; ++k) corners.push_back({ox[k], oy[k], occluderZ(ox[k], oy[k])});
-    for (int i = 0; i < 400; ++i) {
-        const float cx = ux(rng), cy = ux(rng), r = i % 10 == 0 ? 4 * size(rng) : size(rng);
+    // Probes over the flat part, 1, 2 and 3 ulps in front of it at every corner: visible, and
+    // within the margin of the bound.
+    for (int k = 1; k <= 3; ++k) {
+        const float z0 = occluderZ(X0, Y0), ulp = std::nextafter(z0, 1.f) - z0;
+        const float px[3] = {66, 93, 66}, py[3] = {66 + 6.f * k, 70 + 6.f * k, 120};
+        for (int v = 0; v < 3; ++v) corners.push_back({px[v], py[v], z0 - float(k) * ulp});
+    }
+    for (int i = 0; i < 500; ++i) {
+        const float cx = ux(rng), cy = uy(rng), r = i % 10 == 0 ? 3 * size(rng) : size(rng);
         const int offset = int(rng() % 7) - 2; // every other triangle: one offset for all corners
         for (int k = 0; k < 3; ++k) {
-            const float x = std::clamp(cx + r * u(rng), -1.f, 1.f);
-            const float y = std::clamp(cy + r * u(rng), -1.f, 1.f);
+            const float x = std::clamp(cx + r * u(rng), float(X0), float(W));
+            const float y = std::clamp(cy + r * u(rng), float(Y0), float(H));
             const float z0 = occluderZ(x, y), ulp = std::nextafter(z0, 1.f) - z0;
             const int ulps = i % 2 ? offset : int(rng() % 7) - 2;
-            corners.push_back({x, y, z0 - float(ulps) * ulp}); // nearer: lower z
+            // Nearer is lower z; every third triangle lies well behind the occluder.
+            corners.push_back({x, y, i % 3 == 2 ? z0 + 0.05f : z0 - float(ulps) * ulp});
         }
     }
     const size_t n = corners.size();
@@ -400,38 +415,66 @@ TEST(RasterKernel, SkippingHiddenTrianglesChangesNoBit) {
     std::mt19937 colors(5);
     std::uniform_real_distribution<float> c(0.f, 1.f);
     for (size_t v = 0; v < n; ++v) {
-        planes[kOutCx][v] = corners[v][0], planes[kOutCy][v] = corners[v][1];
-        planes[kOutCz][v] = corners[v][2], planes[kOutCw][v] = 1.f;
+        planes[kOutCx][v] = 2 * corners[v].x / W - 1, planes[kOutCy][v] = 1 - 2 * corners[v].y / H;
+        planes[kOutCz][v] = corners[v].z, planes[kOutCw][v] = 1.f;
         for (int k = 0; k < kVaryings; ++k) planes[kOutVaryings + k][v] = c(colors);
     }
     const float* ptrs[kVertexOut];
     for (int p = 0; p < kVertexOut; ++p) ptrs[p] = planes[p].data();
     TriList tris;
     setupTriangles(ptrs, nullptr, 0, n / 3, {W, H, 0}, tris);
-    ASSERT_GT(tris.size(), 300u);
+    ASSERT_GT(tris.size(), 400u);
+    for (size_t i = 5; i < tris.size(); ++i) // the occluder's two and the probes in state 0
+        tris[i].state = uint32_t(i % 7 == 0 ? 2 : i % 2);
+    std::vector<const TriSetup*> order(tris.size());
+    for (size_t i = 0; i < order.size(); ++i) order[i] = &tris[i];
     LightK light{0.6f, 0, 0.8f, 0.3f, 0.3f, 0.3f, 0.6f, 0.6f, 0.6f};
     const ShadeParams sp{&light, 1, 0.1f, 12.f};
+    const std::vector<DrawStateK> states = {{sp, FragMode::Color, true, false},
+                                            {sp, FragMode::Phong, true, true},
+                                            {sp, FragMode::Color, false, false}};
     std::vector<StampData> cleared(limits::kStampsPerTile), drawn(limits::kStampsPerTile);
-    for (size_t s = 0; s < drawn.size(); ++s)
+    for (size_t s = 0; s < drawn.size(); ++s) {
         for (int k = 0; k < 8; ++k) {
-            cleared[s].d[k] = -1.f, cleared[s].r[k] = cleared[s].g[k] = 0.25f;
-            cleared[s].b[k] = cleared[s].a[k] = 0.25f;
-            drawn[s] = cleared[s];
-            drawn[s].d[k] = s % 3 == 0 ? 0.5f : -1.f; // some stamps nearer than everything
+            cleared[s].d[k] = -1.f;
+            cleared[s].r[k] = cleared[s].g[k] = cleared[s].b[k] = cleared[s].a[k] = 0.25f;
         }
+        drawn[s] = cleared[s];
+        if (s % 3 == 0) // some stamps nearer than everything drawn, in every lane
+            for (float& d : drawn[s].d) d = 0.5f;
+    }
     for (const IsaKernels& isa : isaLevels())
         for (const Kernels* k : {isa.wide, isa.scalar})
-            for (const DrawStateK& ds : {DrawStateK{sp, FragMode::Color, true, false},
-                                         DrawStateK{sp, FragMode::Phong, true, true}})
-                for (const std::vector<StampData>* initial : {&cleared, &drawn})
-                    for (uint8_t lazy : {uint8_t(0), uint8_t(kLazyDepth)}) {
-                        const TileRun skip = runTile(*k, tris, ds, *initial, W, H, lazy);
-                        const TileRun all = runTile(*k, tris, ds, *initial, W, H, lazy, true);
-                        EXPECT_TRUE(sameStamps(skip.stamps, all.stamps))
-                            << isa.name << " mode=" << int(ds.mode) << " lazy=" << int(lazy);
-                        EXPECT_EQ(skip.written, all.written) << isa.name;
-                        EXPECT_GT(all.written, 1500u) << isa.name;
-                    }
+            for (const std::vector<StampData>* initial : {&cleared, &drawn})
+                for (uint8_t lazy : {uint8_t(0), uint8_t(kLazyDepth)}) {
+                    const auto run = [&](bool keepHidden, std::vector<StampData>& stamps) {
+                        stamps = *initial;
+                        simd::FlushDenormals ftz;
+                        return k->renderTile(TileJob{stamps.data(),
+                                                     X0,
+                                                     Y0,
+                                                     W,
+                                                     H,
+                                                     order.data(),
+                                                     order.size(),
+                                                     states.data(),
+                                                     lazy,
+                                                     {0.25f, 0.25f, 0.25f, 0.25f},
+                                                     -1.f,
+                                                     keepHidden});
+                    };
+                    std::vector<StampData> skipStamps, allStamps;
+                    const FragmentCounts skip = run(false, skipStamps), all = run(true, allStamps);
+                    const std::string where =
+                        std::string(isa.name) + (k == isa.wide ? " wide" : " scalar") +
+                        (initial == &drawn ? " drawn" : " cleared") + (lazy ? " lazy" : "");
+                    EXPECT_TRUE(sameStamps(skipStamps, allStamps)) << where;
+                    EXPECT_EQ(skip.written, all.written) << where;
+                    EXPECT_EQ(skip.lit, all.lit) << where;
+                    EXPECT_GT(all.written, 1500u) << where;
+                    EXPECT_EQ(all.skipped, 0u) << where;
+                    EXPECT_GT(skip.skipped, 20u) << where;
+                }
 }
 
 // Phong lighting waits for the end of the tile (raster.inl); rendering the triangles one tile

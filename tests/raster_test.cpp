@@ -916,22 +916,25 @@ TEST_P(RasterTest, RowZeroIsTop) {
     EXPECT_EQ(d[21 * W + 20], -1.f);
 }
 
-// The tiled frame read back pixel by pixel: on 133x70 (three tiles by two, the last ones partial,
-// and stamps cut by the right and bottom borders), a quad over x < 70 whose colors ramp with x
-// and y puts a different color in every pixel, so any pixel read from a wrong lane, stamp or
-// tile shows; the third column of tiles is never drawn (it holds the clear values lazily).
+// The tiled frame read back pixel by pixel: on 133x71 (three tiles by two, the last ones partial,
+// and stamps cut by the right and bottom borders), quads whose colors ramp with x and y put a
+// different color in every pixel they cover, so any pixel read from a wrong lane, stamp or tile
+// shows. One quad covers x < 70, one the bottom-right tile's x >= 128, y >= 64 (cut stamps on
+// both borders); the top-right tile is never drawn (it holds the clear values lazily).
 TEST_P(RasterTest, ReadBackPlacesEveryPixel) {
-    const int W = 133, H = 70, covered = 70;
+    const int W = 133, H = 71;
+    const auto covered = [](int px, int py) { return px < 70 || (px >= 128 && py >= 64); };
     pixelSpace(W, H);
     gz().clearColor({0.25f, 0.5f, 0.75f, 1});
     gz().clearDepth(-0.5f);
     gz().clear();
     gz().enable(GZ_DEPTH_TEST);
-    Mesh quad;
-    const float x[6] = {0, covered, covered, 0, covered, 0}, y[6] = {0, 0, H, 0, H, H};
-    for (int k = 0; k < 6; ++k)
-        quad.addVertex(x[k], y[k], 0.25f, 0, 0, 1, x[k] / W, y[k] / H, 0.5f, 1);
-    gz().drawMesh(quad);
+    Mesh quads; // object y = H - screen y: the bottom-right tile is object y < 71 - 64
+    const float x[12] = {0, 70, 70, 0, 70, 0, 128, W, W, 128, W, 128};
+    const float y[12] = {0, 0, H, 0, H, H, 0, 0, 7, 0, 7, 7};
+    for (int k = 0; k < 12; ++k)
+        quads.addVertex(x[k], y[k], 0.25f, 0, 0, 1, x[k] / W, y[k] / H, 0.5f, 1);
+    gz().drawMesh(quads);
     const Image im = gz().toImage();
     const std::vector<float> d = gz().depthImage();
     ASSERT_EQ(im.width(), W);
@@ -941,7 +944,7 @@ TEST_P(RasterTest, ReadBackPlacesEveryPixel) {
         for (int px = 0; px < W; ++px) {
             const glm::vec4 c = rgba(im, px, py);
             const float z = d[size_t(py) * W + px];
-            if (px < covered) { // object y = H - screen y; colors 1/133 and 1/70 apart
+            if (covered(px, py)) { // colors 1/133 and 1/71 apart
                 EXPECT_NEAR(c.r, (px + 0.5f) / W, 1e-4f) << px << "," << py;
                 EXPECT_NEAR(c.g, (H - (py + 0.5f)) / H, 1e-4f) << px << "," << py;
                 EXPECT_EQ(c.b, 0.5f);

@@ -185,7 +185,7 @@ FragmentCounts Frame::render(const Kernels& kernels, tbb::task_arena& arena) {
         });
     }
     releasePending();
-    return {written, lit};
+    return {written, lit, 0};
 }
 
 void Frame::clear(bool color, bool depth, const float rgba[4], float depthValue) {

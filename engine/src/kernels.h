@@ -163,9 +163,10 @@ struct SetupDone {
 };
 
 // What a tile's rendering did: fragments written (covered, in the frame, passing the depth
-// test), and fragments lit one by one (Phong's, only those still visible at the end).
+// test), fragments lit one by one (Phong's, only those still visible at the end), and
+// triangles skipped as hidden at every pixel (raster.inl DepthBounds).
 struct FragmentCounts {
-    uint64_t written, lit; // (no initializers: an inline constructor would be shared by ISAs)
+    uint64_t written, lit, skipped; // (no initializers: an inline constructor would be shared)
 };
 
 struct Kernels {

@@ -6,6 +6,9 @@
 // edge); the remaining edges are stepped in int32 lanes. A wide step covers L::size lanes of a
 // 4x2 stamp: the depth test and interpolation run on the whole step under its mask.
 //
+// Triangles that the depth test would reject at every pixel are skipped before their edges are
+// classified, against a per-block lower bound of the stored depth (DepthBounds).
+//
 // Phong lighting is deferred to the end of the tile, so fragments that a later one overwrites
 // are never lit (a closed mesh drawn in any order overwrites many: a third of the sphere's).
 // A Phong fragment that passes the depth test leaves its perspective-correct barycentrics and
@@ -185,10 +188,13 @@ struct DepthBounds {
         x1 = int(minI(t.maxX - tile.x0, limits::kTileSize - 1));
         y1 = int(minI(t.maxY - tile.y0, limits::kTileSize - 1));
     }
-    void wrote(const TriSetup& t, const TileJob& tile) {
+    void wrote(const TriSetup& t, const TileJob& tile, bool wholeBox) {
         int x0, y0, x1, y1;
         box(t, tile, x0, y0, x1, y1);
-        wrote(x0, y0, x1, y1);
+        if (wholeBox)
+            wrote(x0, y0, x1, y1);
+        else
+            wrote(x0, y0, x0, y0);
     }
     // Whether the depth test rejects triangle t at every pixel of its box in the tile (out of
     // line: the tile kernel's loop stays as short for the triangles it does not test).
@@ -214,9 +220,11 @@ struct DepthBounds {
 inline constexpr int kDepthBoundsArea = DepthBounds::kBlock * DepthBounds::kBlock;
 
 // An upper bound of the depth plane's values at the pixels [x0, x1] x [y0, y1] as the raster
-// computes them (planeAt(planeRow)): its greatest value at a corner of the box, in double, plus
-// a margin for the float roundings (two, each within 2^-24 of a magnitude below the sum of the
-// terms' magnitudes). NaN where the plane is not finite (then nothing is skipped).
+// computes them (planeAt(planeRow), fx and fy exact): its greatest value at a corner of the box,
+// in double, plus a margin for the float roundings (two with FMA, four without: each within
+// 2^-24 of a magnitude below the sum of the terms' magnitudes, S; the margin is 2^-21 S) and
+// for flushing results below 2^-126 to zero. NaN where the plane is not finite (then nothing
+// is skipped).
 inline double depthBound(const TriSetup& t, int x0, int y0, int x1, int y1) {
     const double fx0 = double(x0) - t.refX, fx1 = double(x1) - t.refX;
     const double fy0 = double(y0) - t.refY, fy1 = double(y1) - t.refY;
@@ -600,15 +608,20 @@ template <class L, class Lighting> FragmentCounts renderTileKernel(const TileJob
         if (i + kAhead < tile.count) prefetch(i + kAhead);
         const TriSetup& t = *tile.tris[i];
         const DrawStateK& ds = tile.states[t.state];
-        // Triangles whose box is smaller than a block cost less to draw than to test.
+        // Triangles whose box (in the frame) is smaller than a block cost less to draw than to
+        // test; they mark only the block of their box's first pixel in the tile written (the
+        // marks steer when a bound is taken again, not what is drawn).
         const bool big = (t.maxX - t.minX + 1) * (t.maxY - t.minY + 1) >= kDepthBoundsArea;
-        if (ds.depthTest && big && bounds.hides<L>(t, tile)) continue;
+        if (ds.depthTest && big && bounds.hides<L>(t, tile)) {
+            ++counts.skipped;
+            continue;
+        }
         if (ds.mode == FragMode::Phong) phong.add(&ds);
         const auto index = uint32_t(i);
         const uint64_t written =
             borders ? drawTriangleState<L, kRasterEdges>(t, index, ds, tile, pending)
                     : drawTriangleState<L, 3>(t, index, ds, tile, pending);
-        if (ds.depthTest && big && written != 0) bounds.wrote(t, tile);
+        if (ds.depthTest && written != 0) bounds.wrote(t, tile, big);
         counts.written += written;
     }
     if (phong.count > 0) counts.lit = resolveDeferred<L, Lighting>(tile, pending, phong);
