@@ -80,6 +80,13 @@ for area in (1, 16, 256, 65000):
         lines.append(f"| {area} | {s['triangles/s'] / 1e6:.2f} M | {w['triangles/s'] / 1e6:.2f} M | "
                      f"{w['fragments/s'] / 1e6:.0f} M |")
 
+lines += ["", "## Reading the frame back (1920x1080, every tile drawn)", "",
+          "| read-back | 1 thread | all threads |", "|---|---|---|"]
+for kind, label in (("image", "toImage (linear RGBA floats)"), ("depth", "depthImage")):
+    one, all_ = median(f"readBack/{kind}/1"), median(f"readBack/{kind}/0")
+    if one and all_:
+        lines.append(f"| {label} | {one['real_time']:.1f} ms | {all_['real_time']:.1f} ms |")
+
 lines += ["", "## Loading the seed format (200k triangles, 47 MB in memory)", "",
           "| parser | MB/s |", "|---|---|"]
 for arg, label in (("0", "one chunk (one thread)"), ("1048576", "1 MiB chunks in parallel (all cores)")):
