@@ -141,7 +141,7 @@ struct PendingBits {
 };
 
 // A lower bound of the stored depth in each 8x8-pixel block of a tile, to skip triangles that
-// the depth test would reject at every pixel (in a closed mesh drawn in any order, 40-55% of a
+// the depth test would reject at every pixel (in a closed mesh drawn in any order, 38-56% of a
 // tile's triangles were: the back faces drawn after the front ones, and what they hide). A
 // fragment passes only if its depth is greater than the stored one, so stored depths only rise
 // and a bound once taken stays a bound; `stale` marks the blocks written since, whose bound is
@@ -216,7 +216,7 @@ struct DepthBounds {
     }
 };
 
-// From how many pixels of its box in a tile a triangle is tested against the DepthBounds.
+// From how many pixels of its box (in the frame) a triangle is tested against the DepthBounds.
 inline constexpr int kDepthBoundsArea = DepthBounds::kBlock * DepthBounds::kBlock;
 
 // An upper bound of the depth plane's values at the pixels [x0, x1] x [y0, y1] as the raster
