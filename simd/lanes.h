@@ -33,14 +33,6 @@
 
 namespace gz::GZ_ISA {
 
-// Pixel offsets of the 8 lanes of a 4x2 stamp: two 2x2 quads side by side.
-//   lane:  0 1 | 4 5
-//          2 3 | 6 7
-alignas(32) inline constexpr int32_t kStampLaneX[8] = {0, 1, 0, 1, 2, 3, 2, 3};
-alignas(32) inline constexpr int32_t kStampLaneY[8] = {0, 0, 1, 1, 0, 0, 1, 1};
-alignas(32) inline constexpr float kStampLaneXf[8] = {0, 1, 0, 1, 2, 3, 2, 3};
-alignas(32) inline constexpr float kStampLaneYf[8] = {0, 0, 1, 1, 0, 0, 1, 1};
-
 // Lane permutations that move the lanes of a mask to the bottom in order (compress) and back
 // (expand), for up to 8 lanes: per mask bits, byte j is the input lane output lane j takes.
 // Compress fills the lanes past the mask's count, expand the lanes outside it, with lane 0.

@@ -197,7 +197,7 @@ void Frame::clear(bool color, bool depth, const float rgba[4], float depthValue)
 
 // Calls f(x, y, plane index, lazy) for every pixel of the frame, tile by tile in parallel (in
 // rows of the image instead, across the tiles, the image took 1.6 times as long on one thread).
-// The pixel's stamp plane index is stamp * kStampSize + lane (simd/lanes.h kStampLaneX/Y), so
+// The pixel's stamp plane index is stamp * kStampSize + lane (limits::kStampLane), so
 // stamps_[i / kStampSize] holds its values at lane i % kStampSize.
 template <class F> void Frame::forEachPixel(tbb::task_arena& arena, LazyPlane plane, F&& f) const {
     arena.execute([&] {
@@ -207,16 +207,12 @@ template <class F> void Frame::forEachPixel(tbb::task_arena& arena, LazyPlane pl
             const bool lazyTile = lazy(tile, plane);
             for (int ly = 0; ly < h; ++ly) {
                 const size_t row =
-                    (tile * kStampsPerTile + size_t(ly / kStampH) * kStampsPerTileRow) *
-                        kStampSize +
-                    size_t(ly % kStampH) * 2;
-                for (int lx = 0; lx < w; ++lx) {
-                    // Lane (sx / 2) * 4 + sy * 2 + sx % 2 of stamp lx / kStampW.
-                    const int sx = lx % kStampW;
-                    const size_t at =
-                        row + size_t(lx / kStampW) * kStampSize + size_t((sx >> 1) * 4 + (sx & 1));
-                    f(tx + lx, ty + ly, at, lazyTile);
-                }
+                    (tile * kStampsPerTile + size_t(ly / kStampH) * kStampsPerTileRow) * kStampSize;
+                const int8_t* lanes = limits::kStampLane.lane[ly % kStampH];
+                for (int lx = 0; lx < w; ++lx)
+                    f(tx + lx, ty + ly,
+                      row + size_t(lx / kStampW) * kStampSize + size_t(lanes[lx % kStampW]),
+                      lazyTile);
             }
         });
     });
@@ -228,7 +224,7 @@ Image Frame::resolve(tbb::task_arena& arena) const {
     forEachPixel(arena, kLazyColor, [&](int x, int y, size_t at, bool lazyTile) {
         float* p = img.pixel(x, y);
         if (lazyTile) {
-            std::copy(clearRgba_, clearRgba_ + 4, p);
+            for (int c = 0; c < 4; ++c) p[c] = clearRgba_[c];
             return;
         }
         const StampData& s = stamps[at / kStampSize];

@@ -18,6 +18,27 @@ inline constexpr int kStampSize = kStampW * kStampH;
 inline constexpr int kStampsPerTileRow = kTileSize / kStampW;
 inline constexpr int kStampsPerTile = kTileSize * kTileSize / kStampSize;
 
+// Pixel offsets of a stamp's lanes: two 2x2 quads side by side (the kernels' lane order, and
+// so the framebuffer's order inside a stamp).
+//   lane:  0 1 | 4 5
+//          2 3 | 6 7
+alignas(32) inline constexpr int32_t kStampLaneX[kStampSize] = {0, 1, 0, 1, 2, 3, 2, 3};
+alignas(32) inline constexpr int32_t kStampLaneY[kStampSize] = {0, 0, 1, 1, 0, 0, 1, 1};
+alignas(32) inline constexpr float kStampLaneXf[kStampSize] = {0, 1, 0, 1, 2, 3, 2, 3};
+alignas(32) inline constexpr float kStampLaneYf[kStampSize] = {0, 0, 1, 1, 0, 0, 1, 1};
+
+// The inverse: the lane of the stamp's pixel (x, y), as kStampLane[y][x].
+struct StampLanes {
+    int8_t lane[kStampH][kStampW];
+};
+consteval StampLanes makeStampLanes() {
+    StampLanes s{};
+    for (int lane = 0; lane < kStampSize; ++lane)
+        s.lane[kStampLaneY[lane]][kStampLaneX[lane]] = int8_t(lane);
+    return s;
+}
+inline constexpr StampLanes kStampLane = makeStampLanes();
+
 // Vertices snap to 1/256 pixel (8 sub-pixel bits).
 inline constexpr int kSubPixelBits = 8;
 inline constexpr int kSubPixel = 1 << kSubPixelBits;

@@ -188,13 +188,16 @@ struct DepthBounds {
         x1 = int(minI(t.maxX - tile.x0, limits::kTileSize - 1));
         y1 = int(minI(t.maxY - tile.y0, limits::kTileSize - 1));
     }
+    // Marks the blocks of the triangle's box written, or only the block of its first pixel.
     void wrote(const TriSetup& t, const TileJob& tile, bool wholeBox) {
+        if (!wholeBox) {
+            const int x = int(maxI(t.minX - tile.x0, 0)), y = int(maxI(t.minY - tile.y0, 0));
+            wrote(x, y, x, y);
+            return;
+        }
         int x0, y0, x1, y1;
         box(t, tile, x0, y0, x1, y1);
-        if (wholeBox)
-            wrote(x0, y0, x1, y1);
-        else
-            wrote(x0, y0, x0, y0);
+        wrote(x0, y0, x1, y1);
     }
     // Whether the depth test rejects triangle t at every pixel of its box in the tile (out of
     // line: the tile kernel's loop stays as short for the triangles it does not test).
@@ -203,7 +206,6 @@ struct DepthBounds {
     // (relative to the tile).
     template <class L>
     bool hides(const StampData* stamps, double bound, int x0, int y0, int x1, int y1) {
-        if (off) return false;
         for (int by = y0 / kBlock; by <= y1 / kBlock; ++by)
             for (int bx = x0 / kBlock; bx <= x1 / kBlock; ++bx) {
                 const int b = by * kPerRow + bx;
@@ -239,6 +241,7 @@ inline double depthBound(const TriSetup& t, int x0, int y0, int x1, int y1) {
 }
 
 template <class L> bool DepthBounds::hides(const TriSetup& t, const TileJob& tile) {
+    if (off) return false;
     int x0, y0, x1, y1;
     box(t, tile, x0, y0, x1, y1);
     if (x0 > x1 || y0 > y1) return false;
@@ -321,8 +324,8 @@ uint64_t drawTriangle(const TriSetup& t, uint32_t index, const TileJob& tile,
     I laneOffset[Edges][steps];
     for (int e = 0; e < Edges; ++e)
         for (int step = 0; step < steps; ++step)
-            laneOffset[e][step] = I(a[e]) * L::loadI(&kStampLaneX[step * W]) +
-                                  I(b[e]) * L::loadI(&kStampLaneY[step * W]);
+            laneOffset[e][step] = I(a[e]) * L::loadI(&limits::kStampLaneX[step * W]) +
+                                  I(b[e]) * L::loadI(&limits::kStampLaneY[step * W]);
 
     I stride[Edges]; // an edge's change from one stamp column to the next
     for (int e = 0; e < Edges; ++e) stride[e] = I(a[e] * limits::kStampW);
@@ -364,8 +367,8 @@ uint64_t drawTriangle(const TriSetup& t, uint32_t index, const TileJob& tile,
             for (int e = 0; e < Edges; ++e)
                 edgeAt[e][step] =
                     I(rowValue[e] + a[e] * (first * limits::kStampW)) + laneOffset[e][step];
-            columnAt[step] = F(float(firstX)) + L::load(&kStampLaneXf[lane]);
-            const F fy = (F(float(sy)) + L::load(&kStampLaneYf[lane])) - refY;
+            columnAt[step] = F(float(firstX)) + L::load(&limits::kStampLaneXf[lane]);
+            const F fy = (F(float(sy)) + L::load(&limits::kStampLaneYf[lane])) - refY;
             depthRow[step] = planeRow<L>(t.depth, fy);
             rwRow[step] = planeRow<L>(t.rw, fy);
             q1Row[step] = planeRow<L>(t.q1, fy);
