@@ -919,7 +919,8 @@ TEST_P(RasterTest, RowZeroIsTop) {
 // The tiled frame read back pixel by pixel: on 133x71 (three tiles by two, the last ones partial,
 // and stamps cut by the right and bottom borders), quads whose colors ramp with x and y put a
 // different color in every pixel they cover, so any pixel read from a wrong lane, stamp or tile
-// shows. One quad covers x < 70, one the bottom-right tile's x >= 128, y >= 64 (cut stamps on
+// shows; their depths ramp with x and y too (an affine z, so both triangles of a quad share one
+// plane). One quad covers x < 70, one the bottom-right tile's x >= 128, y >= 64 (cut stamps on
 // both borders); the top-right tile is never drawn (it holds the clear values lazily).
 TEST_P(RasterTest, ReadBackPlacesEveryPixel) {
     const int W = 133, H = 71;
@@ -932,8 +933,9 @@ TEST_P(RasterTest, ReadBackPlacesEveryPixel) {
     Mesh quads; // object y = H - screen y: the bottom-right tile is object y < 71 - 64
     const float x[12] = {0, 70, 70, 0, 70, 0, 128, W, W, 128, W, 128};
     const float y[12] = {0, 0, H, 0, H, H, 0, 0, 7, 0, 7, 7};
+    const auto depthAt = [&](float ox, float oy) { return 0.5f * ox / W + 0.25f * oy / H - 0.2f; };
     for (int k = 0; k < 12; ++k)
-        quads.addVertex(x[k], y[k], 0.25f, 0, 0, 1, x[k] / W, y[k] / H, 0.5f, 1);
+        quads.addVertex(x[k], y[k], depthAt(x[k], y[k]), 0, 0, 1, x[k] / W, y[k] / H, 0.5f, 1);
     gz().drawMesh(quads);
     const Image im = gz().toImage();
     const std::vector<float> d = gz().depthImage();
@@ -949,7 +951,8 @@ TEST_P(RasterTest, ReadBackPlacesEveryPixel) {
                 EXPECT_NEAR(c.g, (H - (py + 0.5f)) / H, 1e-4f) << px << "," << py;
                 EXPECT_EQ(c.b, 0.5f);
                 EXPECT_EQ(c.a, 1.f);
-                EXPECT_NEAR(z, 0.25f, 1e-6f) << px << "," << py;
+                // (Depths 0.5/133 and 0.25/71 apart.)
+                EXPECT_NEAR(z, depthAt(px + 0.5f, H - (py + 0.5f)), 1e-5f) << px << "," << py;
             } else {
                 EXPECT_EQ(c, glm::vec4(0.25f, 0.5f, 0.75f, 1)) << px << "," << py;
                 EXPECT_EQ(z, -0.5f) << px << "," << py;

@@ -195,55 +195,68 @@ void Frame::clear(bool color, bool depth, const float rgba[4], float depthValue)
     for (uint8_t& l : lazy_) l |= planes;
 }
 
-// Calls f(x, y, plane index, lazy) for every pixel of the frame, tile by tile in parallel (in
-// rows of the image instead, across the tiles, the image took 1.6 times as long on one thread).
-// The pixel's stamp plane index is stamp * kStampSize + lane (limits::kStampLane), so
-// stamps_[i / kStampSize] holds its values at lane i % kStampSize.
-template <class F> void Frame::forEachPixel(tbb::task_arena& arena, LazyPlane plane, F&& f) const {
+// Calls f(x, y, stamp, columns, rows, lazy) for every stamp of the frame, tile by tile in
+// parallel: (x, y) is its top-left pixel, columns x rows of its pixels (at most kStampW x kStampH)
+// lie inside the frame, and the pixel (x + i, y + j) is lane kStampLane.lane[j][i] of its planes.
+// (Row by row of the image across the tiles, the image took 1.6 times as long on one thread.)
+template <class F> void Frame::forEachStamp(tbb::task_arena& arena, LazyPlane plane, F&& f) const {
     arena.execute([&] {
         tbb::parallel_for(size_t(0), bins_.size(), [&](size_t tile) {
             const int tx = int(tile % tilesX_) * kTileSize, ty = int(tile / tilesX_) * kTileSize;
             const int w = std::min(kTileSize, width_ - tx), h = std::min(kTileSize, height_ - ty);
             const bool lazyTile = lazy(tile, plane);
-            for (int ly = 0; ly < h; ++ly) {
-                const size_t row =
-                    (tile * kStampsPerTile + size_t(ly / kStampH) * kStampsPerTileRow) * kStampSize;
-                const int8_t* lanes = limits::kStampLane.lane[ly % kStampH];
-                for (int lx = 0; lx < w; ++lx)
-                    f(tx + lx, ty + ly,
-                      row + size_t(lx / kStampW) * kStampSize + size_t(lanes[lx % kStampW]),
-                      lazyTile);
-            }
+            const StampData* stamps = stamps_.data() + tile * kStampsPerTile;
+            for (int ly = 0; ly < h; ly += kStampH)
+                for (int lx = 0; lx < w; lx += kStampW)
+                    f(tx + lx, ty + ly, stamps[ly / kStampH * kStampsPerTileRow + lx / kStampW],
+                      std::min(kStampW, w - lx), std::min(kStampH, h - ly), lazyTile);
         });
     });
 }
 
 Image Frame::resolve(tbb::task_arena& arena) const {
     Image img(width_, height_);
-    const StampData* stamps = stamps_.data();
-    forEachPixel(arena, kLazyColor, [&](int x, int y, size_t at, bool lazyTile) {
-        float* p = img.pixel(x, y);
-        if (lazyTile) {
-            for (int c = 0; c < 4; ++c) p[c] = clearRgba_[c];
-            return;
-        }
-        const StampData& s = stamps[at / kStampSize];
-        const size_t lane = at % kStampSize;
-        p[0] = s.r[lane];
-        p[1] = s.g[lane];
-        p[2] = s.b[lane];
-        p[3] = s.a[lane];
-    });
+    forEachStamp(arena, kLazyColor,
+                 [&](int x, int y, const StampData& s, int columns, int rows, bool lazyTile) {
+                     const auto put = [&](int i, int j) {
+                         float* p = img.pixel(x + i, y + j);
+                         if (lazyTile) {
+                             for (int c = 0; c < 4; ++c) p[c] = clearRgba_[c];
+                             return;
+                         }
+                         const int lane = limits::kStampLane.lane[j][i];
+                         p[0] = s.r[lane];
+                         p[1] = s.g[lane];
+                         p[2] = s.b[lane];
+                         p[3] = s.a[lane];
+                     };
+                     if (columns == kStampW && rows == kStampH) { // constant lanes, unrolled
+                         for (int j = 0; j < kStampH; ++j)
+                             for (int i = 0; i < kStampW; ++i) put(i, j);
+                         return;
+                     }
+                     for (int j = 0; j < rows; ++j)
+                         for (int i = 0; i < columns; ++i) put(i, j);
+                 });
     return img;
 }
 
 std::vector<float> Frame::resolveDepth(tbb::task_arena& arena) const {
     std::vector<float> d(size_t(width_) * height_);
-    const StampData* stamps = stamps_.data();
-    forEachPixel(arena, kLazyDepth, [&](int x, int y, size_t at, bool lazyTile) {
-        d[size_t(y) * width_ + x] =
-            lazyTile ? clearDepth_ : stamps[at / kStampSize].d[at % kStampSize];
-    });
+    forEachStamp(arena, kLazyDepth,
+                 [&](int x, int y, const StampData& s, int columns, int rows, bool lazyTile) {
+                     const auto put = [&](int i, int j) {
+                         d[size_t(y + j) * width_ + size_t(x + i)] =
+                             lazyTile ? clearDepth_ : s.d[limits::kStampLane.lane[j][i]];
+                     };
+                     if (columns == kStampW && rows == kStampH) {
+                         for (int j = 0; j < kStampH; ++j)
+                             for (int i = 0; i < kStampW; ++i) put(i, j);
+                         return;
+                     }
+                     for (int j = 0; j < rows; ++j)
+                         for (int i = 0; i < columns; ++i) put(i, j);
+                 });
     return d;
 }
 

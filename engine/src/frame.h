@@ -69,7 +69,7 @@ class Frame {
     std::vector<float> resolveDepth(tbb::task_arena& arena) const;
 
   private:
-    template <class F> void forEachPixel(tbb::task_arena& arena, LazyPlane plane, F&& f) const;
+    template <class F> void forEachStamp(tbb::task_arena& arena, LazyPlane plane, F&& f) const;
     void releasePending(); // drops the pending triangles, their bins and states
     bool lazy(size_t tile, LazyPlane plane) const { return (lazy_[tile] & plane) != 0; }
 
