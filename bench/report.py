@@ -97,9 +97,21 @@ for arg, label in (("0", "one chunk (one thread)"), ("1048576", "1 MiB chunks in
 # The frames run in rounds (bench/run.sh): every scene and thread setting once per round, so a
 # slow spell of this shared machine lands on one round, not on one scene. Per scene and thread
 # setting, the round with the median speed-up is shown, with the range over the rounds.
+# Thread settings: one thread each (Gz --threads 1, LP_NUM_THREADS=1: llvmpipe's calling thread
+# bins while its one rasterizer thread draws), Gz --threads 1 against llvmpipe wholly on its
+# calling thread (LP_NUM_THREADS=0), and every core on both sides.
+ONE, ONE_LP0, ALL = "1", "1, LP 0", "all"
+
+
+def setting(f):
+    if f["gz_threads"] != 1:
+        return ALL
+    return ONE_LP0 if f["llvmpipe_threads"] == 0 else ONE
+
+
 runs = {}
 for f in frames:
-    runs.setdefault((f["image"], f["gz_threads"] == 1 and f["llvmpipe_threads"] == 1), []).append(f)
+    runs.setdefault((f["image"], setting(f)), []).append(f)
 rounds = max(len(r) for r in runs.values())
 
 
@@ -115,27 +127,33 @@ for key, r in runs.items():
 lines += ["", "## Whole 1920x1080 frames: Gz against Mesa llvmpipe", "",
           f"{rounds} rounds; in each, every scene renders 11 times on each side (`gz_llvmpipe SCENE "
           "--repeat 10`). Shown per scene: the round with the median speed-up, its times in ms, "
-          "median (best) of the 11, and the range of the speed-up over the rounds. One thread: Gz "
-          "`--threads 1` against `LP_NUM_THREADS=1`; all: every core on both sides. PSNR between "
-          "the two images (8-bit RGB).", "",
-          "| scene | triangles | threads | Gz | llvmpipe | Gz speed-up | over the rounds | PSNR |",
-          "|---|---|---|---|---|---|---|---|"]
+          "median (best) of the 11, and the range of the speed-up over the rounds. Threads 1: Gz "
+          "`--threads 1` against `LP_NUM_THREADS=1` (the issue's one thread each; llvmpipe's "
+          "calling thread bins while its rasterizer thread draws); 1, LP 0: against "
+          "`LP_NUM_THREADS=0` (llvmpipe wholly on its calling thread); all: every core on both "
+          "sides. lp cores: llvmpipe's process CPU time over its wall time (median of the 11). "
+          "PSNR between the two images (8-bit RGB).", "",
+          "| scene | triangles | threads | Gz | llvmpipe | lp cores | Gz speed-up | over the rounds "
+          "| PSNR |",
+          "|---|---|---|---|---|---|---|---|---|"]
 with open(dat_path, "w") as dat:
     dat.write("# scene gz1 lp1 gz_all lp_all\n")
     names = list(dict.fromkeys(f["image"] for f in frames))
     for name in names:
-        for one in (True, False):
-            if (name, one) not in chosen:
+        for kind in (ONE, ONE_LP0, ALL):
+            if (name, kind) not in chosen:
                 continue
-            f, lo, hi = chosen[(name, one)]
-            t = "1" if one else f"all ({f['gz_threads']})"
+            f, lo, hi = chosen[(name, kind)]
+            t = f"all ({f['gz_threads']})" if kind == ALL else kind
             psnr = "identical" if f["psnr_db"] is None else f"{f['psnr_db']:.1f} dB"
+            cores = f.get("llvmpipe_cores_busy")
+            cores = "" if cores is None else f"{cores:.2f}"
             lines.append(f"| {name.rsplit('.', 1)[0]} | {f['triangles']} | {t} | "
                          f"{f['gz_ms_median']:.1f} ({f['gz_ms_best']:.1f}) | "
-                         f"{f['llvmpipe_ms_median']:.1f} ({f['llvmpipe_ms_best']:.1f}) | "
+                         f"{f['llvmpipe_ms_median']:.1f} ({f['llvmpipe_ms_best']:.1f}) | {cores} | "
                          f"{speedup(f):.2f}x | {lo:.2f}-{hi:.2f}x | {psnr} |")
-        if (name, True) in chosen and (name, False) in chosen:
-            one, every = chosen[(name, True)][0], chosen[(name, False)][0]
+        if (name, ONE) in chosen and (name, ALL) in chosen:
+            one, every = chosen[(name, ONE)][0], chosen[(name, ALL)][0]
             dat.write(f"{name.rsplit('.', 1)[0]} {one['gz_ms_median']} {one['llvmpipe_ms_median']} "
                       f"{every['gz_ms_median']} {every['llvmpipe_ms_median']}\n")
 

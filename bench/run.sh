@@ -31,9 +31,12 @@ echo "whole frames, Gz and llvmpipe side by side, $rounds rounds..." >&2
 : >"$out/frames.jsonl"
 for round in $(seq "$rounds"); do
     for scene in sphere_8k sphere_500k teapot_gouraud teapot_phong overdraw_4x; do
-        for threads in 1 0; do # one thread each (LP_NUM_THREADS=1), then all threads both sides
+        # One thread each (LP_NUM_THREADS=1), Gz's one thread against llvmpipe's calling thread
+        # alone (LP_NUM_THREADS=0), then all threads on both sides.
+        for threads in "1" "1 --llvmpipe-threads 0" "0"; do
+            # shellcheck disable=SC2086 # the setting is two words
             "$build/bin/gz_llvmpipe" "$build/bench/scenes/$scene.scene" --repeat 10 \
-                --threads "$threads" | grep '^{"peer"' >>"$out/frames.jsonl"
+                --threads $threads | grep '^{"peer"' >>"$out/frames.jsonl"
         done
     done
 done

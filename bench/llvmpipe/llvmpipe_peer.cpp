@@ -10,8 +10,8 @@
 #include <GL/osmesa.h>
 
 #include "json_string.h"
-#include <gz/mesh_io.h>
 #include "script.h"
+#include <gz/mesh_io.h>
 
 #include <gz/gz.h>
 
@@ -22,6 +22,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <ctime>
 #include <filesystem>
 #include <iostream>
 #include <limits>
@@ -42,9 +43,12 @@ using gz::script::Op;
 using Clock = std::chrono::steady_clock;
 
 constexpr const char* kUsage =
-    "usage: gz_llvmpipe SCRIPT [--repeat N] [--threads N] [--out-dir DIR]\n"
+    "usage: gz_llvmpipe SCRIPT [--repeat N] [--threads N] [--llvmpipe-threads N] [--out-dir DIR]\n"
     "  --repeat N    render each saved frame N more times, for timing (default 0)\n"
     "  --threads N   threads for Gz and llvmpipe (LP_NUM_THREADS); 0 = all cores (default)\n"
+    "  --llvmpipe-threads N\n"
+    "                LP_NUM_THREADS=N for llvmpipe whatever --threads says; 0 rasterizes on the\n"
+    "                calling thread (one thread in all), 1 on one thread besides it\n"
     "  --out-dir DIR also write each frame's images, DIR/gz/NAME and DIR/llvmpipe/NAME\n";
 
 struct UsageError : std::runtime_error {
@@ -56,6 +60,7 @@ struct Cli {
     std::string script;
     int repeat = 0;
     int threads = 0;
+    int llvmpipeThreads = -1; // LP_NUM_THREADS when >= 0, else from `threads`
     std::string outDir;
 };
 
@@ -89,6 +94,8 @@ Cli parseArgs(int argc, char** argv) {
             cli.repeat = parseInt(arg, value, 0, 100000);
         else if (arg == "--threads")
             cli.threads = parseInt(arg, value, 0, 1024);
+        else if (arg == "--llvmpipe-threads")
+            cli.llvmpipeThreads = parseInt(arg, value, 0, 1024);
         else if (arg == "--out-dir")
             cli.outDir = value;
         else
@@ -459,6 +466,9 @@ struct PeerFrame {
     int width = 0, height = 0;
     std::vector<uint8_t> rgba; // row 0 at the top
     double msBest = 0, msMedian = 0;
+    // The process's CPU time over the wall time of the renderings (medians; only llvmpipe's
+    // threads run then): how many cores it kept busy.
+    double coresBusy = 0;
 };
 
 class GlPeer {
@@ -523,20 +533,25 @@ class GlPeer {
             copyTarget(frame_, saved_);
             useFrame();
         }
-        std::vector<double> ms = {timed(begin, end)};
+        std::vector<double> ms, busy;
+        const auto time = [&] {
+            const Timing t = timed(begin, end);
+            ms.push_back(t.wallMs);
+            busy.push_back(t.cpuMs / t.wallMs);
+        };
+        time();
         PeerFrame f = readPixels();
         for (int r = 0; r < repeat; ++r) {
             st_ = before;
             frame_.resize(saved_.width(), saved_.height());
             copyTarget(saved_, frame_);
             useFrame();
-            ms.push_back(timed(begin, end));
+            time();
         }
         checkGl("a frame");
-        std::sort(ms.begin(), ms.end());
-        const size_t mid = ms.size() / 2;
-        f.msBest = ms.front();
-        f.msMedian = ms.size() % 2 ? ms[mid] : (ms[mid - 1] + ms[mid]) / 2;
+        f.msBest = *std::min_element(ms.begin(), ms.end());
+        f.msMedian = median(ms);
+        f.coresBusy = median(busy);
         return f;
     }
 
@@ -546,13 +561,30 @@ class GlPeer {
         glViewport(0, 0, frame_.width(), frame_.height());
     }
 
-    // Milliseconds to run commands [begin, end) until llvmpipe has finished them.
-    double timed(size_t begin, size_t end) {
+    static double median(std::vector<double> v) {
+        std::sort(v.begin(), v.end());
+        const size_t mid = v.size() / 2;
+        return v.size() % 2 ? v[mid] : (v[mid - 1] + v[mid]) / 2;
+    }
+
+    static double cpuMs() { // all of the process's threads
+        timespec t{};
+        clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+        return double(t.tv_sec) * 1e3 + double(t.tv_nsec) * 1e-6;
+    }
+
+    struct Timing {
+        double wallMs, cpuMs;
+    };
+    // Wall and CPU milliseconds to run commands [begin, end) until llvmpipe has finished them.
+    Timing timed(size_t begin, size_t end) {
         glFinish(); // nothing earlier (uploads, restores) is still in flight
+        const double cpu0 = cpuMs();
         const auto start = Clock::now();
         execute(begin, end);
         glFinish();
-        return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
+        const double wall = std::chrono::duration<double, std::milli>(Clock::now() - start).count();
+        return {wall, cpuMs() - cpu0};
     }
 
     PeerFrame readPixels() const {
@@ -774,11 +806,14 @@ int run(const Cli& cli) {
     MeshCache meshes;
     const GzRun gzRun = renderWithGz(script, cli, meshes);
 
-    // llvmpipe's rasterizer threads: LP_NUM_THREADS, or by default one per core.
+    // llvmpipe's rasterizer threads: LP_NUM_THREADS, or by default one per core (0: none, the
+    // calling thread rasterizes).
     const int cores = int(std::max(1u, std::thread::hardware_concurrency()));
-    const int lpThreads = cli.threads > 0 ? cli.threads : cores;
-    if (cli.threads > 0)
-        setenv("LP_NUM_THREADS", std::to_string(cli.threads).c_str(), 1);
+    const int lpThreads = cli.llvmpipeThreads >= 0 ? cli.llvmpipeThreads
+                          : cli.threads > 0        ? cli.threads
+                                                   : cores;
+    if (cli.llvmpipeThreads >= 0 || cli.threads > 0)
+        setenv("LP_NUM_THREADS", std::to_string(lpThreads).c_str(), 1);
     else
         unsetenv("LP_NUM_THREADS"); // a value inherited from the shell would not be the default
     const GlContext context;
@@ -798,16 +833,16 @@ int run(const Cli& cli) {
                 cli.script.c_str(), 1 + cli.repeat, cli.repeat);
     std::printf("Gz:       %d thread%s, %s kernels\n", gzRun.threads, gzRun.threads == 1 ? "" : "s",
                 gzRun.isa.c_str());
-    const std::string lpSetting = cli.threads > 0
-                                      ? "LP_NUM_THREADS=" + std::to_string(cli.threads)
+    const std::string lpSetting = cli.llvmpipeThreads >= 0 || cli.threads > 0
+                                      ? "LP_NUM_THREADS=" + std::to_string(lpThreads)
                                       : std::string("LP_NUM_THREADS unset: one per core");
     // Besides them, the calling thread runs the vertex shaders and bins the triangles.
-    std::printf("llvmpipe: %d rasterizer thread%s (%s), %s, %s\n", lpThreads,
-                lpThreads == 1 ? "" : "s", lpSetting.c_str(),
+    std::printf("llvmpipe: %d rasterizer thread%s besides the calling one (%s), %s, %s\n",
+                lpThreads, lpThreads == 1 ? "" : "s", lpSetting.c_str(),
                 reinterpret_cast<const char*>(glGetString(GL_RENDERER)),
                 reinterpret_cast<const char*>(glGetString(GL_VERSION)));
-    std::printf("%-*s  %9s  %9s  %17s  %17s  %8s  %7s\n", nameWidth, "image", "size", "triangles",
-                "Gz ms", "llvmpipe ms", "speed-up", "PSNR dB");
+    std::printf("%-*s  %9s  %9s  %17s  %17s  %8s  %8s  %7s\n", nameWidth, "image", "size",
+                "triangles", "Gz ms", "llvmpipe ms", "lp cores", "speed-up", "PSNR dB");
 
     std::vector<std::string> json;
     for (size_t i = 0; i < frames.size(); ++i) {
@@ -820,19 +855,20 @@ int run(const Cli& cli) {
         const std::string size = std::to_string(l.width) + "x" + std::to_string(l.height);
         char psnrJson[32] = "null"; // JSON has no infinity
         if (!std::isinf(psnr)) std::snprintf(psnrJson, sizeof psnrJson, "%.3f", psnr);
-        std::printf("%-*s  %9s  %9llu  %7.3f / %7.3f  %7.3f / %7.3f  %7.2fx  %7.2f\n", nameWidth,
-                    names[i].c_str(), size.c_str(), (unsigned long long)g.report.triangles,
-                    g.report.msBest, g.report.msMedian, l.msBest, l.msMedian, speedup, psnr);
+        std::printf("%-*s  %9s  %9llu  %7.3f / %7.3f  %7.3f / %7.3f  %8.2f  %7.2fx  %7.2f\n",
+                    nameWidth, names[i].c_str(), size.c_str(),
+                    (unsigned long long)g.report.triangles, g.report.msBest, g.report.msMedian,
+                    l.msBest, l.msMedian, l.coresBusy, speedup, psnr);
 
         char fields[512];
         std::snprintf(fields, sizeof fields,
                       ",\"width\":%d,\"height\":%d,\"triangles\":%llu,\"repeat\":%d,"
                       "\"gz_threads\":%d,\"llvmpipe_threads\":%d,\"gz_ms_best\":%.4f,"
                       "\"gz_ms_median\":%.4f,\"llvmpipe_ms_best\":%.4f,\"llvmpipe_ms_median\":%.4f,"
-                      "\"speedup\":%.4f,\"psnr_db\":%s}",
+                      "\"llvmpipe_cores_busy\":%.3f,\"speedup\":%.4f,\"psnr_db\":%s}",
                       l.width, l.height, (unsigned long long)g.report.triangles, cli.repeat,
                       gzRun.threads, lpThreads, g.report.msBest, g.report.msMedian, l.msBest,
-                      l.msMedian, speedup, psnrJson);
+                      l.msMedian, l.coresBusy, speedup, psnrJson);
         json.push_back("{\"peer\":\"llvmpipe\",\"image\":" + gz::jsonString(names[i]) + fields);
 
         if (!cli.outDir.empty()) {
