@@ -106,7 +106,7 @@ ONE, ONE_LP0, ALL = "1", "1, LP 0", "all"
 def setting(f):
     if f["gz_threads"] != 1:
         return ALL
-    return ONE_LP0 if f["llvmpipe_threads"] == 0 else ONE
+    return {0: ONE_LP0, 1: ONE}.get(f["llvmpipe_threads"], f"1, LP {f['llvmpipe_threads']}")
 
 
 runs = {}

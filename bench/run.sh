@@ -34,7 +34,7 @@ for round in $(seq "$rounds"); do
         # One thread each (LP_NUM_THREADS=1), Gz's one thread against llvmpipe's calling thread
         # alone (LP_NUM_THREADS=0), then all threads on both sides.
         for threads in "1" "1 --llvmpipe-threads 0" "0"; do
-            # shellcheck disable=SC2086 # the setting is two words
+            # shellcheck disable=SC2086 # a setting is one word or three
             "$build/bin/gz_llvmpipe" "$build/bench/scenes/$scene.scene" --repeat 10 \
                 --threads $threads | grep '^{"peer"' >>"$out/frames.jsonl"
         done

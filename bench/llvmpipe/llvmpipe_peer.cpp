@@ -466,8 +466,8 @@ struct PeerFrame {
     int width = 0, height = 0;
     std::vector<uint8_t> rgba; // row 0 at the top
     double msBest = 0, msMedian = 0;
-    // The process's CPU time over the wall time of the renderings (medians; only llvmpipe's
-    // threads run then): how many cores it kept busy.
+    // The median over the renderings of the process's CPU time over the wall time (only
+    // llvmpipe's threads run then): how many cores it kept busy.
     double coresBusy = 0;
 };
 

@@ -14,7 +14,6 @@
 namespace gz {
 
 using limits::kStampH;
-using limits::kStampSize;
 using limits::kStampsPerTile;
 using limits::kStampsPerTileRow;
 using limits::kStampW;

@@ -27,7 +27,7 @@ alignas(32) inline constexpr int32_t kStampLaneY[kStampSize] = {0, 0, 1, 1, 0, 0
 alignas(32) inline constexpr float kStampLaneXf[kStampSize] = {0, 1, 0, 1, 2, 3, 2, 3};
 alignas(32) inline constexpr float kStampLaneYf[kStampSize] = {0, 0, 1, 1, 0, 0, 1, 1};
 
-// The inverse: the lane of the stamp's pixel (x, y), as kStampLane[y][x].
+// The inverse: the lane of the stamp's pixel (x, y), as kStampLane.lane[y][x].
 struct StampLanes {
     int8_t lane[kStampH][kStampW];
 };
@@ -38,6 +38,19 @@ consteval StampLanes makeStampLanes() {
     return s;
 }
 inline constexpr StampLanes kStampLane = makeStampLanes();
+// The tables are one layout: each lane a distinct pixel of the stamp, the float tables the same.
+consteval bool stampLanesAgree() {
+    bool seen[kStampSize] = {};
+    for (int lane = 0; lane < kStampSize; ++lane) {
+        const int x = kStampLaneX[lane], y = kStampLaneY[lane];
+        if (x < 0 || x >= kStampW || y < 0 || y >= kStampH || seen[y * kStampW + x]) return false;
+        if (float(x) != kStampLaneXf[lane] || float(y) != kStampLaneYf[lane]) return false;
+        if (kStampLane.lane[y][x] != lane) return false;
+        seen[y * kStampW + x] = true;
+    }
+    return true;
+}
+static_assert(stampLanesAgree());
 
 // Vertices snap to 1/256 pixel (8 sub-pixel bits).
 inline constexpr int kSubPixelBits = 8;
