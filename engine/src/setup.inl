@@ -55,6 +55,35 @@ struct Basis {
     }
 };
 
+// The record's varyings where corners c, c + 1 and c + 2 lie side by side in every plane (meshes
+// without indices): each plane's three values in one load, transposed to one vector per corner
+// (lane k: varying k), and the same float subtractions as the lane-by-lane loop, so the same bits.
+inline void consecutiveVaryings(const float* const* plane, size_t c, bool swapped, TriSetup& t) {
+    static_assert(kVaryings == 10, "two groups of four in 256 bits, then two");
+    const __m128i three = _mm_setr_epi32(-1, -1, -1, 0); // the fourth value may lie past a plane
+    const auto row = [&](int k) { return _mm_maskload_ps(plane[k] + c, three); };
+    // Row i: varying i's corners (low half) and varying 4 + i's (high half). Transposed per half:
+    // (r0[j], r1[j], r2[j], r3[j]) is corner j.
+    __m256 r[4];
+    for (int i = 0; i < 4; ++i) r[i] = _mm256_set_m128(row(4 + i), row(i));
+    const __m256 t0 = _mm256_unpacklo_ps(r[0], r[1]), t1 = _mm256_unpackhi_ps(r[0], r[1]);
+    const __m256 t2 = _mm256_unpacklo_ps(r[2], r[3]), t3 = _mm256_unpackhi_ps(r[2], r[3]);
+    const __m256 c0 = _mm256_shuffle_ps(t0, t2, _MM_SHUFFLE(1, 0, 1, 0));
+    const __m256 c1 = _mm256_shuffle_ps(t0, t2, _MM_SHUFFLE(3, 2, 3, 2));
+    const __m256 c2 = _mm256_shuffle_ps(t1, t3, _MM_SHUFFLE(1, 0, 1, 0));
+    const __m256 swap = _mm256_castsi256_ps(_mm256_set1_epi32(swapped ? -1 : 0));
+    _mm256_storeu_ps(t.v0, c0);
+    _mm256_storeu_ps(t.d1, _mm256_sub_ps(_mm256_blendv_ps(c1, c2, swap), c0));
+    _mm256_storeu_ps(t.d2, _mm256_sub_ps(_mm256_blendv_ps(c2, c1, swap), c0));
+    // Varyings 8 and 9: (a0, b0, a1, b1) and (a2, b2, ...), the low two lanes per corner.
+    const __m128 lo = _mm_unpacklo_ps(row(8), row(9)), hi = _mm_unpackhi_ps(row(8), row(9));
+    const __m128 e1 = _mm_movehl_ps(lo, lo), e2 = hi;
+    const __m128 swap4 = _mm256_castps256_ps128(swap);
+    _mm_storel_pi(reinterpret_cast<__m64*>(t.v0 + 8), lo);
+    _mm_storel_pi(reinterpret_cast<__m64*>(t.d1 + 8), _mm_sub_ps(_mm_blendv_ps(e1, e2, swap4), lo));
+    _mm_storel_pi(reinterpret_cast<__m64*>(t.d2 + 8), _mm_sub_ps(_mm_blendv_ps(e2, e1, swap4), lo));
+}
+
 } // namespace setup4
 
 inline SetupDone setupKernel(const SetupJob& job) {
@@ -190,6 +219,11 @@ inline SetupDone setupKernel(const SetupJob& job) {
             for (int k = 0; k < 4; ++k) *planes[k] = Plane{pl[k][0][j], pl[k][1][j], pl[k][2][j]};
             // The varyings in float, as setup.cpp's writeVaryings (the same bits as in double).
             const size_t tri = job.first + g + j;
+            if (!job.indices) {
+                consecutiveVaryings(job.varyings, 3 * tri, swapped & (1u << j), t);
+                t.state = job.state;
+                continue;
+            }
             size_t v[3];
             for (int k = 0; k < 3; ++k) v[k] = job.indices ? job.indices[3 * tri + k] : 3 * tri + k;
             if (swapped & (1u << j)) {
