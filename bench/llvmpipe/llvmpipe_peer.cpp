@@ -567,7 +567,10 @@ class GlPeer {
         return v.size() % 2 ? v[mid] : (v[mid - 1] + v[mid]) / 2;
     }
 
-    static double cpuMs() { // all of the process's threads
+    // CPU time of all of the process's threads. Linux counts a thread running on another core
+    // up to its last scheduler tick or switch; after glFinish llvmpipe's threads go to sleep,
+    // so the figure is close (a few percent on short frames at most).
+    static double cpuMs() {
         timespec t{};
         clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
         return double(t.tv_sec) * 1e3 + double(t.tv_nsec) * 1e-6;

@@ -22,10 +22,13 @@ inline constexpr int kStampsPerTile = kTileSize * kTileSize / kStampSize;
 // so the framebuffer's order inside a stamp).
 //   lane:  0 1 | 4 5
 //          2 3 | 6 7
-alignas(32) inline constexpr int32_t kStampLaneX[kStampSize] = {0, 1, 0, 1, 2, 3, 2, 3};
-alignas(32) inline constexpr int32_t kStampLaneY[kStampSize] = {0, 0, 1, 1, 0, 0, 1, 1};
-alignas(32) inline constexpr float kStampLaneXf[kStampSize] = {0, 1, 0, 1, 2, 3, 2, 3};
-alignas(32) inline constexpr float kStampLaneYf[kStampSize] = {0, 0, 1, 1, 0, 0, 1, 1};
+// (Not inline: the kernels load these by address, and an inline variable would be a weak
+// symbol that the ISA kernels' objects share with the rest; as plain constexpr each translation
+// unit keeps its own copy. tests/check_isa_symbols.cmake checks the objects.)
+alignas(32) constexpr int32_t kStampLaneX[kStampSize] = {0, 1, 0, 1, 2, 3, 2, 3};
+alignas(32) constexpr int32_t kStampLaneY[kStampSize] = {0, 0, 1, 1, 0, 0, 1, 1};
+alignas(32) constexpr float kStampLaneXf[kStampSize] = {0, 1, 0, 1, 2, 3, 2, 3};
+alignas(32) constexpr float kStampLaneYf[kStampSize] = {0, 0, 1, 1, 0, 0, 1, 1};
 
 // The inverse: the lane of the stamp's pixel (x, y), as kStampLane.lane[y][x].
 struct StampLanes {
@@ -37,7 +40,7 @@ consteval StampLanes makeStampLanes() {
         s.lane[kStampLaneY[lane]][kStampLaneX[lane]] = int8_t(lane);
     return s;
 }
-inline constexpr StampLanes kStampLane = makeStampLanes();
+constexpr StampLanes kStampLane = makeStampLanes();
 // The tables are one layout: each lane a distinct pixel of the stamp, the float tables the same.
 consteval bool stampLanesAgree() {
     bool seen[kStampSize] = {};
