@@ -76,7 +76,8 @@ inline void consecutiveVaryings(const float* const* plane, size_t c, bool swappe
     _mm256_storeu_ps(t.d1, _mm256_sub_ps(_mm256_blendv_ps(c1, c2, swap), c0));
     _mm256_storeu_ps(t.d2, _mm256_sub_ps(_mm256_blendv_ps(c2, c1, swap), c0));
     // Varyings 8 and 9: (a0, b0, a1, b1) and (a2, b2, ...), the low two lanes per corner.
-    const __m128 lo = _mm_unpacklo_ps(row(8), row(9)), hi = _mm_unpackhi_ps(row(8), row(9));
+    const __m128 r8 = row(8), r9 = row(9);
+    const __m128 lo = _mm_unpacklo_ps(r8, r9), hi = _mm_unpackhi_ps(r8, r9);
     const __m128 e1 = _mm_movehl_ps(lo, lo), e2 = hi;
     const __m128 swap4 = _mm256_castps256_ps128(swap);
     _mm_storel_pi(reinterpret_cast<__m64*>(t.v0 + 8), lo);
@@ -217,15 +218,15 @@ inline SetupDone setupKernel(const SetupJob& job) {
             t.refX = ref[0][j], t.refY = ref[1][j];
             Plane* planes[4] = {&t.depth, &t.rw, &t.q1, &t.q2};
             for (int k = 0; k < 4; ++k) *planes[k] = Plane{pl[k][0][j], pl[k][1][j], pl[k][2][j]};
+            t.state = job.state;
             // The varyings in float, as setup.cpp's writeVaryings (the same bits as in double).
             const size_t tri = job.first + g + j;
             if (!job.indices) {
                 consecutiveVaryings(job.varyings, 3 * tri, swapped & (1u << j), t);
-                t.state = job.state;
                 continue;
             }
             size_t v[3];
-            for (int k = 0; k < 3; ++k) v[k] = job.indices ? job.indices[3 * tri + k] : 3 * tri + k;
+            for (int k = 0; k < 3; ++k) v[k] = job.indices[3 * tri + k];
             if (swapped & (1u << j)) {
                 const size_t v1 = v[1];
                 v[1] = v[2];
@@ -238,7 +239,6 @@ inline SetupDone setupKernel(const SetupJob& job) {
                 t.d1[k] = plane[v[1]] - c0;
                 t.d2[k] = plane[v[2]] - c0;
             }
-            t.state = job.state;
         }
     }
     return {job.count, written};
