@@ -156,6 +156,14 @@ struct DepthBounds {
     uint64_t stale;
     bool off; // TileJob::keepHidden
 
+    // At the start of the tile's pass: its cleared depth bounds every block; depths it holds
+    // from earlier passes are unknown, so every bound is taken before it is first used.
+    explicit DepthBounds(const TileJob& tile) : off(tile.keepHidden) {
+        const bool cleared = tile.lazy & kLazyDepth;
+        for (float& m : min) m = cleared ? tile.clearDepth : -INFINITY;
+        stale = cleared ? 0 : ~uint64_t(0);
+    }
+
     // The least depth of block b now (a NaN depth rejects every fragment: min keeps the other
     // operand, so it is left out).
     template <class L> void take(const StampData* stamps, int b) {
@@ -182,16 +190,21 @@ struct DepthBounds {
         for (unsigned by = unsigned(y0) / kBlock; by <= unsigned(y1) / kBlock; ++by)
             stale |= row << (by * kPerRow);
     }
+    // The first pixel of the triangle's box in the tile, relative to it.
+    static void first(const TriSetup& t, const TileJob& tile, int& x0, int& y0) {
+        x0 = int(maxI(t.minX - tile.x0, 0)), y0 = int(maxI(t.minY - tile.y0, 0));
+    }
     // The triangle's box in the tile, relative to it.
     static void box(const TriSetup& t, const TileJob& tile, int& x0, int& y0, int& x1, int& y1) {
-        x0 = int(maxI(t.minX - tile.x0, 0)), y0 = int(maxI(t.minY - tile.y0, 0));
+        first(t, tile, x0, y0);
         x1 = int(minI(t.maxX - tile.x0, limits::kTileSize - 1));
         y1 = int(minI(t.maxY - tile.y0, limits::kTileSize - 1));
     }
     // Marks the blocks of the triangle's box written, or only the block of its first pixel.
     void wrote(const TriSetup& t, const TileJob& tile, bool wholeBox) {
         if (!wholeBox) {
-            const int x = int(maxI(t.minX - tile.x0, 0)), y = int(maxI(t.minY - tile.y0, 0));
+            int x, y;
+            first(t, tile, x, y);
             wrote(x, y, x, y);
             return;
         }
@@ -599,11 +612,7 @@ template <class L, class Lighting> FragmentCounts renderTileKernel(const TileJob
     for (size_t i = 0; i < kAhead && i < tile.count; ++i) prefetch(i);
     if (tile.lazy) fillLazyPlanes<L>(tile);
     PendingBits pending{};
-    DepthBounds bounds;
-    const bool cleared = tile.lazy & kLazyDepth; // else unknown depths: every bound taken first
-    for (float& m : bounds.min) m = cleared ? tile.clearDepth : -INFINITY;
-    bounds.stale = cleared ? 0 : ~uint64_t(0);
-    bounds.off = tile.keepHidden;
+    DepthBounds bounds(tile);
     PhongStates phong;
     FragmentCounts counts{};
     const bool borders = tile.frameW % limits::kStampW != 0 || tile.frameH % limits::kStampH != 0;
