@@ -50,13 +50,14 @@ void Mesh::validate() const {
                         " entries in every attribute, found " + std::to_string(v->size()));
         }
     }
+    const bool triangles = primitive == Primitive::Triangles;
     if (indices.empty()) {
-        if (n % 3 != 0) {
+        if (triangles && n % 3 != 0) {
             throw Error("mesh: expected a multiple of 3 vertices, found " + std::to_string(n));
         }
         return;
     }
-    if (indices.size() % 3 != 0) {
+    if (triangles && indices.size() % 3 != 0) {
         throw Error("mesh: expected a multiple of 3 indices, found " +
                     std::to_string(indices.size()));
     }
