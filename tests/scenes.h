@@ -86,6 +86,7 @@ inline gzref::Image renderReference(const SceneSpec& s) {
         r.lighting = d.lighting;
         r.phong = d.phong;
         r.depthTest = d.depthTest;
+        r.points = d.mesh.primitive == gz::Primitive::Points;
         for (const LightSpec& l : d.lights)
             r.lights.push_back(
                 {{l.direction.x, l.direction.y, l.direction.z}, {l.color.r, l.color.g, l.color.b}});

@@ -8,6 +8,7 @@
 #include "soa.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <thread>
 
@@ -75,11 +76,13 @@ struct Gz::Impl {
     State st;
     Frame frame;
 
-    // Immediate mode.
+    // Immediate mode: the seed's three queues. Positions go straight into the batch's planes;
+    // normals and colors wait in their own queues until end() pairs them with the vertices.
     bool inBegin = false;
+    GzPrimitive primitive = GZ_TRIANGLES;
     Mesh batch;
-    glm::vec3 normal{0.f, 0.f, 1.f};
-    glm::vec4 color{1.f, 1.f, 1.f, 1.f};
+    std::vector<float> normalQueue; // x y z per entry
+    std::vector<float> colorQueue;  // r g b a per entry
 
     // Buffers kept between draws: the vertex stage's output for an indexed mesh, setup blocks,
     // and per thread of the arena a block of an unindexed mesh's vertex stage output and the
@@ -107,8 +110,8 @@ struct Gz::Impl {
     void draw(const Mesh& mesh);
     void vertexRange(const VertexJob& job, size_t n, SoaPlanes<kVertexIn>& tail) const;
     void runVertexStage(const VertexJob& job, size_t n);
-    void runSetup(const float* const* vo, const uint32_t* indices, const VertexJob* unindexed,
-                  size_t first, size_t count, uint32_t state);
+    void runSetup(Primitive primitive, const float* const* vo, const uint32_t* indices,
+                  const VertexJob* unindexed, size_t first, size_t count, uint32_t state);
     std::vector<LightK> eyeLights() const;
 };
 
@@ -131,15 +134,18 @@ void Gz::Impl::draw(const Mesh& mesh) {
     if (!st.frameReady) throw Error("draw before initFrameSize");
     mesh.validate();
     const size_t n = mesh.vertexCount();
-    const size_t triangles = mesh.triangleCount();
-    st.stats.triangles += triangles;
-    if (triangles == 0) return;
+    const bool points = mesh.primitive == Primitive::Points;
+    const size_t primitives = points ? mesh.pointCount() : mesh.triangleCount();
+    (points ? st.stats.points : st.stats.triangles) += primitives;
+    if (primitives == 0) return;
 
     const std::vector<LightK> lights = eyeLights();
     const bool lighting = (st.caps & GZ_LIGHTING) != 0;
+    // Points are lit as vertices in either shade model.
+    const bool phong = lighting && st.shadeModel == GZ_PHONG && !points;
     DrawStateK ds{};
     ds.shade = ShadeParams{lights.data(), int(lights.size()), st.kA, st.s};
-    ds.mode = lighting && st.shadeModel == GZ_PHONG ? FragMode::Phong : FragMode::Color;
+    ds.mode = phong ? FragMode::Phong : FragMode::Color;
     ds.depthTest = (st.caps & GZ_DEPTH_TEST) != 0;
     ds.perspective = st.perspective;
 
@@ -154,7 +160,7 @@ void Gz::Impl::draw(const Mesh& mesh) {
     const glm::dmat3 nrm = glm::inverseTranspose(glm::dmat3(mv));
     const double* np = glm::value_ptr(nrm);
     for (int i = 0; i < 9; ++i) job.nrm[i] = float(np[i]);
-    job.gouraud = lighting && st.shadeModel == GZ_GOURAUD ? &ds.shade : nullptr;
+    job.gouraud = lighting && !phong ? &ds.shade : nullptr;
     job.perspective = st.perspective;
 
     // A bounded number of triangles pending at a time. An indexed mesh runs its vertex stage
@@ -169,9 +175,10 @@ void Gz::Impl::draw(const Mesh& mesh) {
         runVertexStage(job, n);
     }
     uint32_t state = frame.addState(ds, lights);
-    for (size_t first = 0; first < triangles; first += limits::kMaxPendingTriangles) {
-        const size_t count = std::min<size_t>(limits::kMaxPendingTriangles, triangles - first);
-        runSetup(vo, indices, indices ? nullptr : &job, first, count, state);
+    const Primitive primitive = mesh.primitive;
+    for (size_t first = 0; first < primitives; first += limits::kMaxPendingTriangles) {
+        const size_t count = std::min<size_t>(limits::kMaxPendingTriangles, primitives - first);
+        runSetup(primitive, vo, indices, indices ? nullptr : &job, first, count, state);
         if (frame.pending() >= size_t(limits::kMaxPendingTriangles)) {
             finish();
             state = frame.addState(ds, lights);
@@ -218,15 +225,24 @@ void Gz::Impl::runVertexStage(const VertexJob& job, size_t n) {
     });
 }
 
-// Triangles [first, first + count) set up in parallel blocks, appended and binned in order.
+// Primitives [first, first + count) set up in parallel blocks, appended and binned in order.
 // Indexed: from the vertex stage's output `vo`. Unindexed: each block runs the vertex stage of
 // `unindexed` on its own vertices first, into its thread's buffer.
-void Gz::Impl::runSetup(const float* const* vo, const uint32_t* indices, const VertexJob* unindexed,
-                        size_t first, size_t count, uint32_t state) {
+void Gz::Impl::runSetup(Primitive primitive, const float* const* vo, const uint32_t* indices,
+                        const VertexJob* unindexed, size_t first, size_t count, uint32_t state) {
+    const size_t corners = primitive == Primitive::Points ? 1 : 3; // vertices per primitive
+    const auto setup = [&](const float* const* planes, const uint32_t* idx, size_t begin, size_t n,
+                           TriList& out) {
+        if (primitive == Primitive::Points)
+            setupPoints(planes, idx, begin, n, SetupTarget{frame.width(), frame.height(), state},
+                        out);
+        else
+            setupTriangles(*kernels, planes, idx, begin, n,
+                           SetupTarget{frame.width(), frame.height(), state}, out);
+    };
     constexpr size_t kBlock = 2048;
     const size_t blocks = (count + kBlock - 1) / kBlock;
     if (setupParts.size() < blocks) setupParts.resize(blocks), setupBins.resize(blocks);
-    const SetupTarget target{frame.width(), frame.height(), state};
     arena.execute([&] {
         tbb::parallel_for(size_t(0), blocks, [&](size_t b) {
             setupParts[b].clear();
@@ -235,15 +251,15 @@ void Gz::Impl::runSetup(const float* const* vo, const uint32_t* indices, const V
             if (unindexed) {
                 ThreadBuffers& buffers = thisThread();
                 VertexJob j = *unindexed;
-                for (int p = 0; p < kVertexIn; ++p) j.in[p] += 3 * begin;
-                buffers.vout.resize(3 * triangles);
+                for (int p = 0; p < kVertexIn; ++p) j.in[p] += corners * begin;
+                buffers.vout.resize(corners * triangles);
                 const float* blockOut[kVertexOut];
                 for (int p = 0; p < kVertexOut; ++p)
                     j.out[p] = buffers.vout.plane(p), blockOut[p] = buffers.vout.plane(p);
-                vertexRange(j, 3 * triangles, buffers.tail);
-                setupTriangles(*kernels, blockOut, nullptr, 0, triangles, target, setupParts[b]);
+                vertexRange(j, corners * triangles, buffers.tail);
+                setup(blockOut, nullptr, 0, triangles, setupParts[b]);
             } else {
-                setupTriangles(*kernels, vo, indices, begin, triangles, target, setupParts[b]);
+                setup(vo, indices, begin, triangles, setupParts[b]);
             }
             frame.binPart(setupParts[b], setupBins[b]);
         });
@@ -343,27 +359,70 @@ void Gz::scale(const glm::vec3& s) {
 }
 
 void Gz::begin(GzPrimitive primitive) {
-    if (primitive != GZ_TRIANGLES) throw Error("begin: only GZ_TRIANGLES is supported");
+    if (primitive != GZ_TRIANGLES && primitive != GZ_POINTS)
+        throw Error("begin: expected GZ_TRIANGLES or GZ_POINTS, got " +
+                    std::to_string(unsigned(primitive)));
     if (impl_->inBegin) throw Error("begin inside begin/end");
     impl_->inBegin = true;
+    impl_->primitive = primitive;
     impl_->batch = Mesh{};
+    impl_->normalQueue.clear();
+    impl_->colorQueue.clear();
 }
 void Gz::addVertex(const glm::vec3& p) {
     if (!impl_->inBegin) throw Error("addVertex outside begin/end");
-    const glm::vec3& n = impl_->normal;
-    const glm::vec4& c = impl_->color;
-    impl_->batch.addVertex(p.x, p.y, p.z, n.x, n.y, n.z, c.r, c.g, c.b, c.a);
+    Mesh& m = impl_->batch;
+    m.x.push_back(p.x);
+    m.y.push_back(p.y);
+    m.z.push_back(p.z);
 }
-void Gz::addNormal(const glm::vec3& n) { impl_->normal = n; }
-void Gz::addColor(const glm::vec4& c) { impl_->color = c; }
+void Gz::addNormal(const glm::vec3& n) {
+    if (!impl_->inBegin) throw Error("addNormal outside begin/end");
+    impl_->normalQueue.insert(impl_->normalQueue.end(), {n.x, n.y, n.z});
+}
+void Gz::addColor(const glm::vec4& c) {
+    if (!impl_->inBegin) throw Error("addColor outside begin/end");
+    impl_->colorQueue.insert(impl_->colorQueue.end(), {c.r, c.g, c.b, c.a});
+}
+
+namespace {
+// Fills `planes` (one per component) with one queue's entries for n vertices: entry i for vertex
+// i when the queue holds n, its one entry for every vertex, or `fallback` when it is empty.
+template <size_t K>
+void pairQueue(const std::vector<float>& queue, const char* what, size_t n,
+               const std::array<float, K>& fallback,
+               const std::array<std::vector<float>*, K>& planes) {
+    const size_t entries = queue.size() / K;
+    if (entries != n && entries > 1)
+        throw Error("end: " + std::to_string(n) + (n == 1 ? " vertex" : " vertices") + " but " +
+                    std::to_string(entries) + " " + what + "s (expected " + std::to_string(n) +
+                    ", 1 or none)");
+    for (size_t k = 0; k < K; ++k) {
+        std::vector<float>& plane = *planes[k];
+        if (entries == n) {
+            plane.resize(n);
+            for (size_t i = 0; i < n; ++i) plane[i] = queue[i * K + k];
+        } else {
+            plane.assign(n, entries == 1 ? queue[k] : fallback[k]);
+        }
+    }
+}
+} // namespace
+
 void Gz::end() {
     if (!impl_->inBegin) throw Error("end without begin");
     impl_->inBegin = false;
     Mesh batch = std::move(impl_->batch);
-    batch.x.resize(batch.x.size() / 3 * 3); // an incomplete last triangle is dropped, as in GL
-    for (auto* v : {&batch.y, &batch.z, &batch.nx, &batch.ny, &batch.nz, &batch.r, &batch.g,
-                    &batch.b, &batch.a})
-        v->resize(batch.x.size());
+    impl_->batch = Mesh{};
+    const size_t n = batch.vertexCount();
+    if (impl_->primitive == GZ_TRIANGLES && n % 3 != 0)
+        throw Error("end: " + std::to_string(n) + " vertices are not whole triangles (" +
+                    std::to_string(n % 3) + " left over)");
+    pairQueue<3>(impl_->normalQueue, "normal", n, {0.f, 0.f, 1.f},
+                 {&batch.nx, &batch.ny, &batch.nz});
+    pairQueue<4>(impl_->colorQueue, "color", n, {1.f, 1.f, 1.f, 1.f},
+                 {&batch.r, &batch.g, &batch.b, &batch.a});
+    batch.primitive = impl_->primitive == GZ_POINTS ? Primitive::Points : Primitive::Triangles;
     impl_->draw(batch);
 }
 

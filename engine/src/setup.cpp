@@ -90,6 +90,31 @@ void writeVaryings(TriSetup& t, const Varyings& vary, const int (&corner)[3]) {
     }
 }
 
+// The pixel bounds and edge functions of a positively oriented triangle with snapped corners
+// (X, Y); false when no pixel of the frame can be covered.
+bool edgesAndBounds(const int64_t (&X)[3], const int64_t (&Y)[3], const SetupTarget& target,
+                    TriSetup& t) {
+    // Pixels whose centers 256 px + 128 can lie inside the bounds.
+    const int64_t minX = std::min({X[0], X[1], X[2]}), maxX = std::max({X[0], X[1], X[2]});
+    const int64_t minY = std::min({Y[0], Y[1], Y[2]}), maxY = std::max({Y[0], Y[1], Y[2]});
+    t.minX = int32_t(std::max<int64_t>(floorDiv(minX - 128 + 255, 256), 0));
+    t.minY = int32_t(std::max<int64_t>(floorDiv(minY - 128 + 255, 256), 0));
+    t.maxX = int32_t(std::min<int64_t>(floorDiv(maxX - 128, 256), target.width - 1));
+    t.maxY = int32_t(std::min<int64_t>(floorDiv(maxY - 128, 256), target.height - 1));
+    if (t.minX > t.maxX || t.minY > t.maxY) return false;
+
+    for (int e = 0; e < 3; ++e) {
+        const int i = (e + 1) % 3, j = (e + 2) % 3; // edge e is opposite vertex e
+        const int64_t a = Y[i] - Y[j], b = X[j] - X[i];
+        const bool topLeft = a > 0 || (a == 0 && b > 0);
+        const int64_t C = a * (128 - X[i]) + b * (128 - Y[i]) - (topLeft ? 0 : 1);
+        t.a[e] = int32_t(a);
+        t.b[e] = int32_t(b);
+        t.c[e] = floorDiv(C, 256);
+    }
+    return true;
+}
+
 class TriangleEmitter {
   public:
     TriangleEmitter(const SetupTarget& t, TriList& out) : target_(t), out_(out) {}
@@ -127,24 +152,7 @@ class TriangleEmitter {
         }
 
         TriSetup t;
-        // Pixels whose centers 256 px + 128 can lie inside the bounds.
-        const int64_t minX = std::min({X[0], X[1], X[2]}), maxX = std::max({X[0], X[1], X[2]});
-        const int64_t minY = std::min({Y[0], Y[1], Y[2]}), maxY = std::max({Y[0], Y[1], Y[2]});
-        t.minX = int32_t(std::max<int64_t>(floorDiv(minX - 128 + 255, 256), 0));
-        t.minY = int32_t(std::max<int64_t>(floorDiv(minY - 128 + 255, 256), 0));
-        t.maxX = int32_t(std::min<int64_t>(floorDiv(maxX - 128, 256), target_.width - 1));
-        t.maxY = int32_t(std::min<int64_t>(floorDiv(maxY - 128, 256), target_.height - 1));
-        if (t.minX > t.maxX || t.minY > t.maxY) return;
-
-        for (int e = 0; e < 3; ++e) {
-            const int i = (e + 1) % 3, j = (e + 2) % 3; // edge e is opposite vertex e
-            const int64_t a = Y[i] - Y[j], b = X[j] - X[i];
-            const bool topLeft = a > 0 || (a == 0 && b > 0);
-            const int64_t C = a * (128 - X[i]) + b * (128 - Y[i]) - (topLeft ? 0 : 1);
-            t.a[e] = int32_t(a);
-            t.b[e] = int32_t(b);
-            t.c[e] = floorDiv(C, 256);
-        }
+        if (!edgesAndBounds(X, Y, target_, t)) return;
 
         double x[3], y[3];
         for (int i = 0; i < 3; ++i) {
@@ -235,6 +243,41 @@ void setupTriangles(const float* const* vertexOut, const uint32_t* indices, size
     const ClipPlanes planes = clipPlanes(target);
     TriangleEmitter emitter(target, out);
     for (size_t t = first; t < first + count; ++t) setupOne(vertexOut, indices, t, planes, emitter);
+}
+
+void setupPoints(const float* const* vertexOut, const uint32_t* indices, size_t first, size_t count,
+                 const SetupTarget& target, TriList& out) {
+    const double halfW = 0.5 * target.width, halfH = 0.5 * target.height;
+    for (size_t p = first; p < first + count; ++p) {
+        const size_t vi = indices ? indices[p] : p;
+        const double x = vertexOut[kOutCx][vi], y = vertexOut[kOutCy][vi];
+        const double z = vertexOut[kOutCz][vi], w = vertexOut[kOutCw][vi];
+        // The view volume (NaN fails every comparison).
+        if (!(w > 0.0 && std::abs(x) <= w && std::abs(y) <= w && std::abs(z) <= w)) continue;
+        const double invW = 1.0 / w;
+        const double px = std::floor((x * invW + 1.0) * halfW);
+        const double py = std::floor((1.0 - y * invW) * halfH);
+        if (!(px >= 0 && px < target.width && py >= 0 && py < target.height)) continue;
+        // A triangle inside the pixel's square around its center, whose box holds no other
+        // pixel center: (px, py), (px + 1, py), (px + 1/2, py + 1) in snapped units.
+        const int64_t X0 = int64_t(px) * limits::kSubPixel, Y0 = int64_t(py) * limits::kSubPixel;
+        const int64_t X[3] = {X0, X0 + limits::kSubPixel, X0 + limits::kSubPixel / 2};
+        const int64_t Y[3] = {Y0, Y0, Y0 + limits::kSubPixel};
+        TriSetup t;
+        if (!edgesAndBounds(X, Y, target, t)) continue;
+        // Constant planes: b1 = b2 = 0, so the fragment gets the vertex's own values.
+        t.refX = float(px - 0.5);
+        t.refY = float(py - 0.5);
+        t.depth = Plane{float(-z * invW), 0.f, 0.f};
+        t.rw = Plane{float(invW), 0.f, 0.f};
+        t.q1 = t.q2 = Plane{0.f, 0.f, 0.f};
+        for (int k = 0; k < kVaryings; ++k) {
+            t.v0[k] = vertexOut[kOutVaryings + k][vi];
+            t.d1[k] = t.d2[k] = 0.f;
+        }
+        t.state = target.state;
+        out.push_back(t);
+    }
 }
 
 void setupTriangles(const Kernels& kernels, const float* const* vertexOut, const uint32_t* indices,

@@ -45,6 +45,13 @@ using TriList = std::vector<TriSetup, Uninitialized<TriSetup>>;
 void setupTriangles(const float* const* vertexOut, const uint32_t* indices, size_t first,
                     size_t count, const SetupTarget& target, TriList& out);
 
+// Points [first, first + count) of `indices` (one per point; null: vertex p) as records: each
+// point inside the view volume (-w <= x, y, z <= w) covers the pixel whose square contains its
+// window position, (floor(xs), floor(ys)), when that pixel is in the frame, at depth -z/w with
+// its vertex's varyings (a triangle inside that pixel with constant planes).
+void setupPoints(const float* const* vertexOut, const uint32_t* indices, size_t first, size_t count,
+                 const SetupTarget& target, TriList& out);
+
 // The same records, with the triangles that need no clipping set up by kernels.setup (in
 // lanes, setup.inl) where the kernels have it.
 void setupTriangles(const Kernels& kernels, const float* const* vertexOut, const uint32_t* indices,

@@ -230,7 +230,7 @@ void writeFragment(const DrawState& state, Image& image, int px, int py, double 
 
     // Color: Phong lights here with the renormalized normal; otherwise it is already final.
     Vec4 color = f.color;
-    if (draw.lighting && draw.phong) {
+    if (draw.lighting && draw.phong && !draw.points) {
         const Vec3 v = viewDirection(draw.perspective, f.eye);
         const Vec3 lit =
             shade(f.normal, v, {color[0], color[1], color[2]}, state.lightsEye, draw.material);
@@ -356,14 +356,28 @@ void drawOne(const Draw& draw, Image& image) {
         // Normal to eye space, normalized (zero stays zero; a singular model-view gives zero).
         v.normal = normalsDefined ? normalize(mul(normalMatrix, in.normal)) : Vec3{0.0, 0.0, 0.0};
         v.color = in.color;
-        // Gouraud: light the vertex now; the unclamped result is what gets interpolated.
-        if (draw.lighting && !draw.phong) {
+        // Gouraud (and points): light the vertex now; the unclamped result is what gets
+        // interpolated.
+        if (draw.lighting && (!draw.phong || draw.points)) {
             const Vec3 lit =
                 shade(v.normal, viewDirection(draw.perspective, v.eye),
                       {in.color[0], in.color[1], in.color[2]}, state.lightsEye, draw.material);
             v.color = {lit[0], lit[1], lit[2], in.color[3]};
         }
         processed.push_back(v);
+    }
+
+    // Points in order: inside the view volume, the pixel whose square holds the window position.
+    if (draw.points) {
+        for (const ClipVertex& v : processed) {
+            const double x = v.clip[0], y = v.clip[1], z = v.clip[2], w = v.clip[3];
+            if (!(w > 0.0) || std::abs(x) > w || std::abs(y) > w || std::abs(z) > w) continue;
+            const double px = std::floor((x / w + 1.0) * image.width / 2.0);
+            const double py = std::floor((1.0 - y / w) * image.height / 2.0);
+            if (px < 0 || px >= image.width || py < 0 || py >= image.height) continue;
+            writeFragment(state, image, int(px), int(py), -z / w, v);
+        }
+        return;
     }
 
     // Triangles in order: clip against near then far, fan-triangulate, rasterize.

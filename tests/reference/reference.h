@@ -36,11 +36,14 @@ struct Material {
 /// One draw call: a triangle list with its transforms and render state.
 struct Draw {
     std::vector<Vertex> vertices; ///< triangles are consecutive triples (leftovers are ignored)
-    Mat4 model, view, proj;       ///< object->world, world->eye, eye->clip
-    bool perspective = false;     ///< V = (0,0,1) when false, V = -normalize(P_eye) when true
-    bool lighting = false;        ///< light the colors (otherwise colors are only interpolated)
-    bool phong = false;           ///< with lighting: per-fragment (Phong) instead of per-vertex
-    bool depthTest = false;       ///< strict "nearer wins" test with depth writes; off: no writes
+    /// Each vertex a point instead: inside the view volume (|x|, |y|, |z| <= w) it covers the
+    /// pixel (floor(xs), floor(ys)) of its window position, lit as a vertex in either shade model.
+    bool points = false;
+    Mat4 model, view, proj;   ///< object->world, world->eye, eye->clip
+    bool perspective = false; ///< V = (0,0,1) when false, V = -normalize(P_eye) when true
+    bool lighting = false;    ///< light the colors (otherwise colors are only interpolated)
+    bool phong = false;       ///< with lighting: per-fragment (Phong) instead of per-vertex
+    bool depthTest = false;   ///< strict "nearer wins" test with depth writes; off: no writes
     std::vector<Light> lights;
     Material material{};
 };

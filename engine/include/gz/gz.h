@@ -48,7 +48,7 @@ namespace gz {
 enum GzBuffer : unsigned { GZ_COLOR_BUFFER = 1u, GZ_DEPTH_BUFFER = 2u };
 enum GzCapability : unsigned { GZ_DEPTH_TEST = 1u, GZ_LIGHTING = 2u };
 enum GzShadeModel : unsigned { GZ_GOURAUD = 0u, GZ_PHONG = 1u };
-enum GzPrimitive : unsigned { GZ_TRIANGLES = 0u };
+enum GzPrimitive : unsigned { GZ_TRIANGLES = 0u, GZ_POINTS = 1u };
 
 struct Options {
     Backend backend = Backend::Simd;
@@ -58,6 +58,7 @@ struct Options {
 
 struct FrameStats {
     uint64_t triangles = 0; // triangles submitted (before clipping) since resetStats()
+    uint64_t points = 0;    // points submitted (before clipping) since resetStats()
     uint64_t fragments = 0; // fragments written (covered, in the frame, passing the depth test)
     // Fragments lit one by one (Phong shading). Lighting waits until a fragment can no longer be
     // overwritten, so the fragments that later ones hide are written but never lit: at most one
@@ -101,8 +102,19 @@ class Gz {
     void rotate(float degrees, const glm::vec3& axis);
     void scale(const glm::vec3& s);
 
-    // Immediate mode: attributes go straight into the SoA batch; end() draws it. A vertex takes
-    // the latest normal and color given (default normal (0,0,1), color (1,1,1,1)).
+    // Immediate mode, as the seed's library keeps it: between begin() and end(), addVertex,
+    // addNormal and addColor each append to a queue of their own (vertices, normals, colors), in
+    // any order. At end() vertex i takes normal i and color i. A queue holding exactly one entry
+    // applies to every vertex of the batch; an empty one gives the default, normal (0,0,1) and
+    // color (1,1,1,1). Any other count is an error naming both counts, as is a GZ_TRIANGLES
+    // batch that is not whole triangles; then nothing of the batch is drawn. Calls outside
+    // begin/end, begin inside begin/end and end without begin are errors (gz::Error).
+    //
+    // GZ_TRIANGLES draws each three vertices as a triangle. GZ_POINTS draws each vertex as a
+    // point covering the one pixel whose square [x, x+1) x [y, y+1) contains its window
+    // position: discarded when outside the view volume (-w <= x, y, z <= w) or the frame,
+    // depth-tested and written like a fragment, and lit as a vertex (under GZ_LIGHTING, the
+    // Gouraud lighting of that vertex in either shade model; else its color).
     void begin(GzPrimitive primitive);
     void addVertex(const glm::vec3& position);
     void addNormal(const glm::vec3& normal);
