@@ -146,6 +146,10 @@ target_link_libraries(gzrender PRIVATE gz_io gz_options)
 add_executable(gz_embed_example engine/examples/embed_example.cpp)
 target_link_libraries(gz_embed_example PRIVATE gz_engine gz_options)
 
+# The seed's application against gz/seed.h (tests/seed_program_test.cpp runs it).
+add_executable(gz_seed_example engine/examples/seed_main.cpp)
+target_link_libraries(gz_seed_example PRIVATE gz_io gz_options)
+
 add_executable(gz_teapot_gen data/teapot_gen.cpp)
 target_link_libraries(gz_teapot_gen PRIVATE gz_options)
 
