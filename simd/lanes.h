@@ -191,6 +191,117 @@ struct Wide : XsimdLanes<xsimd::sse2> {
     static Perm compressing(unsigned b) { return perm(kPermTable.compress[b]); }
     static Perm expanding(unsigned b) { return perm(kPermTable.expand[b]); }
 };
+
+// 2 * H::size lanes from two H halves, with H's names and semantics lane by lane (each
+// operation is H's on each half): the 16-lane algorithm on a CPU whose vectors hold 8. Its
+// estimates are H's (AVX2's 12-bit rcp and rsqrt), so it is bit-identical to this build's
+// Scalar, not to the AVX-512 build's 16 lanes (whose estimates have 14 bits).
+template <class H> struct Twice {
+    using Half = H;
+    static constexpr int size = 2 * H::size;
+    using HF = typename H::F;
+    using HI = typename H::I;
+    using HM = typename H::M;
+
+    struct M {
+        HM lo, hi;
+        friend M operator&(M a, M b) { return {a.lo & b.lo, a.hi & b.hi}; }
+        friend M operator|(M a, M b) { return {a.lo | b.lo, a.hi | b.hi}; }
+        friend M operator^(M a, M b) { return {a.lo ^ b.lo, a.hi ^ b.hi}; }
+        friend M operator~(M a) { return {H::mnot(a.lo), H::mnot(a.hi)}; }
+    };
+    struct F {
+        HF lo, hi;
+        F() = default;
+        F(float v) : lo(v), hi(v) {} // NOLINT: a broadcast, as xsimd's batches take one
+        F(HF l, HF h) : lo(l), hi(h) {}
+        friend F operator+(F a, F b) { return {a.lo + b.lo, a.hi + b.hi}; }
+        friend F operator-(F a, F b) { return {a.lo - b.lo, a.hi - b.hi}; }
+        friend F operator*(F a, F b) { return {a.lo * b.lo, a.hi * b.hi}; }
+        friend F operator/(F a, F b) { return {a.lo / b.lo, a.hi / b.hi}; }
+        friend F operator-(F a) { return {-a.lo, -a.hi}; }
+        friend M operator<(F a, F b) { return {a.lo < b.lo, a.hi < b.hi}; }
+        friend M operator>(F a, F b) { return {a.lo > b.lo, a.hi > b.hi}; }
+        friend M operator<=(F a, F b) { return {a.lo <= b.lo, a.hi <= b.hi}; }
+        friend M operator>=(F a, F b) { return {a.lo >= b.lo, a.hi >= b.hi}; }
+        friend M operator==(F a, F b) { return {a.lo == b.lo, a.hi == b.hi}; }
+        friend M operator!=(F a, F b) { return {a.lo != b.lo, a.hi != b.hi}; }
+    };
+    struct I {
+        HI lo, hi;
+        I() = default;
+        I(int32_t v) : lo(v), hi(v) {} // NOLINT: a broadcast
+        I(HI l, HI h) : lo(l), hi(h) {}
+        friend I operator+(I a, I b) { return {a.lo + b.lo, a.hi + b.hi}; }
+        friend I operator-(I a, I b) { return {a.lo - b.lo, a.hi - b.hi}; }
+        friend I operator*(I a, I b) { return {a.lo * b.lo, a.hi * b.hi}; }
+        friend I operator&(I a, I b) { return {a.lo & b.lo, a.hi & b.hi}; }
+        friend I operator|(I a, I b) { return {a.lo | b.lo, a.hi | b.hi}; }
+        friend I operator^(I a, I b) { return {a.lo ^ b.lo, a.hi ^ b.hi}; }
+        friend I operator>>(I a, int n) { return {a.lo >> n, a.hi >> n}; }
+    };
+
+    static F load(const float* p) { return {H::load(p), H::load(p + H::size)}; }
+    static F loadu(const float* p) { return {H::loadu(p), H::loadu(p + H::size)}; }
+    static I loadI(const int32_t* p) { return {H::loadI(p), H::loadI(p + H::size)}; }
+    static void store(float* p, F v) { H::store(p, v.lo), H::store(p + H::size, v.hi); }
+    static void storeu(float* p, F v) { H::storeu(p, v.lo), H::storeu(p + H::size, v.hi); }
+
+    static F madd(F a, F b, F c) { return {H::madd(a.lo, b.lo, c.lo), H::madd(a.hi, b.hi, c.hi)}; }
+    static F nmadd(F a, F b, F c) {
+        return {H::nmadd(a.lo, b.lo, c.lo), H::nmadd(a.hi, b.hi, c.hi)};
+    }
+    static F msub(F a, F b, F c) { return {H::msub(a.lo, b.lo, c.lo), H::msub(a.hi, b.hi, c.hi)}; }
+    static F min(F a, F b) { return {H::min(a.lo, b.lo), H::min(a.hi, b.hi)}; }
+    static F max(F a, F b) { return {H::max(a.lo, b.lo), H::max(a.hi, b.hi)}; }
+    static F sqrt(F a) { return {H::sqrt(a.lo), H::sqrt(a.hi)}; }
+    static F rcpEstimate(F a) { return {H::rcpEstimate(a.lo), H::rcpEstimate(a.hi)}; }
+    static F rsqrtEstimate(F a) { return {H::rsqrtEstimate(a.lo), H::rsqrtEstimate(a.hi)}; }
+    static F select(M m, F a, F b) {
+        return {H::select(m.lo, a.lo, b.lo), H::select(m.hi, a.hi, b.hi)};
+    }
+    static M mnot(M m) { return ~m; }
+
+    static F toFloat(I i) { return {H::toFloat(i.lo), H::toFloat(i.hi)}; }
+    static I truncToInt(F f) { return {H::truncToInt(f.lo), H::truncToInt(f.hi)}; }
+    static F asFloat(I i) { return {H::asFloat(i.lo), H::asFloat(i.hi)}; }
+    static I asInt(F f) { return {H::asInt(f.lo), H::asInt(f.hi)}; }
+    static I shiftLeft(I i, int n) { return {H::shiftLeft(i.lo, n), H::shiftLeft(i.hi, n)}; }
+
+    static M nonNegative(I i) { return {H::nonNegative(i.lo), H::nonNegative(i.hi)}; }
+    static M equal(I a, I b) { return {H::equal(a.lo, b.lo), H::equal(a.hi, b.hi)}; }
+    static unsigned bits(M m) { return H::bits(m.lo) | H::bits(m.hi) << H::size; }
+    static bool any(M m) { return bits(m) != 0; }
+    static int count(M m) { return __builtin_popcount(bits(m)); }
+    static M fromBits(unsigned b) {
+        return {H::fromBits(b & ((1u << H::size) - 1)), H::fromBits(b >> H::size)};
+    }
+
+    // Permutations through memory, by the rule of kPermTable: compress packs the lanes set in
+    // b to the bottom (the lanes past their count take lane 0), expand spreads the bottom lanes
+    // back to the lanes set in b (the others take lane 0).
+    struct Perm {
+        uint8_t lane[size];
+    };
+    static Perm compressing(unsigned b) {
+        Perm p{};
+        for (int lane = 0, rank = 0; lane < size; ++lane)
+            if (b >> lane & 1u) p.lane[rank++] = uint8_t(lane);
+        return p;
+    }
+    static Perm expanding(unsigned b) {
+        Perm p{};
+        for (int lane = 0, rank = 0; lane < size; ++lane)
+            if (b >> lane & 1u) p.lane[lane] = uint8_t(rank++);
+        return p;
+    }
+    static F permute(F v, const Perm& p) {
+        alignas(64) float in[size], out[size];
+        storeu(in, v);
+        for (int j = 0; j < size; ++j) out[j] = in[p.lane[j]];
+        return loadu(out);
+    }
+};
 #else
 // 16 lanes of AVX-512F, with the names and semantics of Wide that the lighting uses. The
 // arithmetic is written with the intrinsics (xsimd 8.1's AVX-512 rsqrt does not compile);
@@ -213,9 +324,34 @@ struct Wide16 : XsimdLanes<xsimd::avx512f> {
     static I asInt(F f) { return I(_mm512_castps_si512(f)); }
     static I shiftLeft(I i, int n) { return I(_mm512_slli_epi32(i, unsigned(n))); }
 
+    static M mnot(M m) { return M(__mmask16(~__mmask16(m))); }
+
+    static M nonNegative(I i) { return M(_mm512_cmpgt_epi32_mask(i, _mm512_set1_epi32(-1))); }
+    static M equal(I a, I b) { return M(_mm512_cmpeq_epi32_mask(a, b)); }
     static unsigned bits(M m) { return unsigned(__mmask16(m)); }
     static bool any(M m) { return bits(m) != 0; }
     static int count(M m) { return __builtin_popcount(bits(m)); }
+    static M fromBits(unsigned b) { return M(__mmask16(b)); }
+
+    // AVX-512F compresses and expands under a mask (the lanes outside take lane 0, as Wide's
+    // tables do: the zeroing forms, then lane 0 broadcast into the rest).
+    struct Compress {
+        __mmask16 m;
+    };
+    struct Expand {
+        __mmask16 m;
+    };
+    static Compress compressing(unsigned b) { return {__mmask16(b)}; }
+    static Expand expanding(unsigned b) { return {__mmask16(b)}; }
+    static F permute(F v, Compress p) {
+        const __m512 packed = _mm512_maskz_compress_ps(p.m, v);
+        const __mmask16 rest = __mmask16(~((1u << __builtin_popcount(p.m)) - 1u));
+        return F(_mm512_mask_broadcastss_ps(packed, rest, _mm512_castps512_ps128(v)));
+    }
+    static F permute(F v, Expand p) {
+        const __m512 spread = _mm512_maskz_expand_ps(p.m, v);
+        return F(_mm512_mask_broadcastss_ps(spread, __mmask16(~p.m), _mm512_castps512_ps128(v)));
+    }
 };
 #endif
 

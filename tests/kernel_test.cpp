@@ -175,6 +175,20 @@ TEST(ShadeKernel, WideEqualsScalarBitForBit) {
             }
 }
 
+// The 16-lane algorithm from two AVX2 halves computes what the AVX2 scalar twin computes.
+TEST(ShadeKernel, SixteenLanesFromTwoHalvesEqualTheScalarTwin) {
+    if (!simd::cpuHasAvx2Fma()) GTEST_SKIP() << "no AVX2";
+    const Fragments f = makeFragments(5, 4099, true);
+    for (const ShadeCase& c : shadeCases())
+        for (bool persp : {false, true}) {
+            std::vector<float> wide = runShade(avx2::twiceKernels(), f, c, persp);
+            std::vector<float> scalar = runShade(avx2::scalarKernels(), f, c, persp);
+            const size_t i = firstDifference(wide, scalar);
+            EXPECT_EQ(i, wide.size())
+                << " s=" << c.s << " persp=" << persp << " first differing output " << i;
+        }
+}
+
 // Both widths against the double-precision reference. The kernel's pow is exp2(s log2 x) with
 // polynomials good to ~1e-7 relative, or repeated squaring for whole s ((s-1) 2^-24 relative),
 // so the error bound grows with s: 1e-6 * (1 + s) absolute per term, and there are up to 2
@@ -230,7 +244,11 @@ TEST(VertexKernel, WideEqualsScalarBitForBit) {
     float mvp[16], mv[16], nrm[9];
     for (int i = 0; i < 16; ++i) mvp[i] = u(rng), mv[i] = u(rng);
     for (int i = 0; i < 9; ++i) nrm[i] = u(rng);
-    for (const IsaKernels& isa : isaLevels())
+    std::vector<IsaKernels> levels = isaLevels();
+    // The 16-lane vertex stage from two AVX2 halves, against the AVX2 scalar twin.
+    if (simd::cpuHasAvx2Fma())
+        levels.push_back({"avx2x16", &avx2::twiceKernels(), &avx2::scalarKernels()});
+    for (const IsaKernels& isa : levels)
         for (bool light : {false, true})
             for (bool persp : {false, true}) {
                 std::vector<float> outs[2];

@@ -186,6 +186,8 @@ const Kernels& kernelsFor(Isa isa, Backend backend);
 namespace avx2 {
 const Kernels& wideKernels();
 const Kernels& scalarKernels();
+// 16 lanes from two 8-lane halves (the vertex stage and the lighting only, for now).
+const Kernels& twiceKernels();
 } // namespace avx2
 namespace sse2 {
 const Kernels& wideKernels();

@@ -19,6 +19,16 @@ struct Avx512ScalarLighting {
 };
 } // namespace gz::avx2
 
+// The 16-lane algorithm from two AVX2 halves (simd/lanes.h Twice): bit-identical to this
+// build's scalar twin, for testing the 16-lane kernels on CPUs without AVX-512.
+namespace gz::avx2 {
+const Kernels& twiceKernels() {
+    using L = Twice<Wide>;
+    static const Kernels table{&vertexKernel<L>, nullptr, &shadeKernel<L>, nullptr};
+    return table;
+}
+} // namespace gz::avx2
+
 namespace gz::avx512 {
 const Kernels& wideKernels() {
     return avx2::kernelTable<avx2::Wide, &avx2::setupKernel, avx2::Avx512Lighting>();
