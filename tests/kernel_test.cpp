@@ -8,6 +8,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <bit>
 #include <cmath>
 #include <cstddef>
@@ -663,29 +664,32 @@ TEST(SetupKernel, LanesGiveTheScalarRecords) {
     if (lanes) {
         ASSERT_NE(lanes->setup, nullptr) << "the AVX2 kernels set up in lanes";
     }
+    // The tables that set up in lanes; the others run setup.cpp's scalar code, which would only
+    // be compared with itself.
+    std::vector<std::pair<const char*, const Kernels*>> withLanes;
+    for (const IsaKernels& isa : isaLevels())
+        for (const Kernels* k : {isa.wide, isa.scalar})
+            if (k->setup) withLanes.emplace_back(isa.name, k);
+    if (!lanes) GTEST_SKIP() << "no kernels set up in lanes on this CPU (AVX2 only)";
+    ASSERT_FALSE(withLanes.empty());
     for (const SetupTarget& target : {SetupTarget{1920, 1080, 5}, SetupTarget{2048, 1024, 5},
                                       SetupTarget{61, 58, 5}, SetupTarget{8192, 8192, 5}})
-        for (const IsaKernels& isa : isaLevels())
-            for (const Kernels* k : {isa.wide, isa.scalar})
-                for (const uint32_t* idx : {static_cast<const uint32_t*>(nullptr),
-                                            static_cast<const uint32_t*>(indices.data())})
-                    for (const auto& [first, count] : {std::pair<size_t, size_t>{0, triangles},
-                                                       {1, 5},
-                                                       {3, 2},
-                                                       {5, 7},
-                                                       {17, 1}}) {
-                        TriList want, got;
-                        setupTriangles(ptrs, idx, first, count, target, want);
-                        setupTriangles(*k, ptrs, idx, first, count, target, got);
-                        EXPECT_TRUE(same(want, got))
-                            << isa.name << " " << target.width << "x" << target.height
-                            << " indexed=" << (idx != nullptr) << " first=" << first
-                            << " count=" << count;
-                        if (count == triangles && target.width == 1920) {
-                            EXPECT_GT(want.size(), triangles / 2); // most are set up ...
-                            EXPECT_LT(want.size(), triangles);     // ... some are not
-                        }
+        for (const auto& [isaName, k] : withLanes)
+            for (const uint32_t* idx : {static_cast<const uint32_t*>(nullptr),
+                                        static_cast<const uint32_t*>(indices.data())})
+                for (const auto& [first, count] :
+                     {std::pair<size_t, size_t>{0, triangles}, {1, 5}, {3, 2}, {5, 7}, {17, 1}}) {
+                    TriList want, got;
+                    setupTriangles(ptrs, idx, first, count, target, want);
+                    setupTriangles(*k, ptrs, idx, first, count, target, got);
+                    EXPECT_TRUE(same(want, got)) << isaName << " " << target.width << "x"
+                                                 << target.height << " indexed=" << (idx != nullptr)
+                                                 << " first=" << first << " count=" << count;
+                    if (count == triangles && target.width == 1920) {
+                        EXPECT_GT(want.size(), triangles / 2); // most are set up ...
+                        EXPECT_LT(want.size(), triangles);     // ... some are not
                     }
+                }
     // The lanes really set up the triangles that need no clipping: the kernel alone, on the
     // triangles the scalar code keeps without clipping, writes all of them.
     if (lanes) {
@@ -724,6 +728,80 @@ TEST(SetupKernel, LanesGiveTheScalarRecords) {
         ASSERT_EQ(done.records, want.size());
         got.resize(done.records);
         EXPECT_TRUE(same(want, got));
+    }
+}
+
+// A record's varyings are v0 and the differences v1 - v0, v2 - v0 (kernels.h TriSetup). For a
+// triangle that needs no clipping setup.cpp takes them in float, from the vertex stage's floats,
+// and says that gives the bits the double difference rounded to float would: exact when the
+// exponents are at most 28 apart, the larger operand either way beyond. Here on the records
+// setup writes (the scalar code and the lanes), for varyings of every finite exponent,
+// subnormals included, with gaps of 0 to 40 between corners, both windings.
+TEST(SetupKernel, VaryingDifferencesAreTheRoundedDoubleDifferences) {
+    std::mt19937 rng(7);
+    std::uniform_int_distribution<uint32_t> mantissa(0, (1u << 23) - 1);
+    std::uniform_int_distribution<int> exponent(0, 254), gap(0, 40), sign(0, 1);
+    const auto make = [&](int e) {
+        return std::bit_cast<float>(uint32_t(sign(rng)) << 31 | uint32_t(e) << 23 | mantissa(rng));
+    };
+    const size_t triangles = 4000, n = 3 * triangles;
+    std::vector<std::vector<float>> planes(kVertexOut, std::vector<float>(n));
+    // One triangle well inside the frame, counterclockwise in NDC for even t, clockwise for odd.
+    const float xs[3] = {-0.5f, 0.5f, 0.f}, ys[3] = {-0.5f, -0.5f, 0.5f};
+    for (size_t t = 0; t < triangles; ++t)
+        for (int v = 0; v < 3; ++v) {
+            const size_t at = 3 * t + size_t(v);
+            const int corner = t % 2 == 0 || v == 0 ? v : 3 - v;
+            planes[kOutCx][at] = xs[corner], planes[kOutCy][at] = ys[corner];
+            planes[kOutCz][at] = 0.1f, planes[kOutCw][at] = 1.f;
+        }
+    for (int q = 0; q < kVaryings; ++q)
+        for (size_t t = 0; t < triangles; ++t) {
+            const int e = exponent(rng);
+            planes[kOutVaryings + q][3 * t] = make(e);
+            for (int v = 1; v < 3; ++v)
+                planes[kOutVaryings + q][3 * t + size_t(v)] = make(std::max(0, e - gap(rng)));
+        }
+    const float* ptrs[kVertexOut];
+    for (int p = 0; p < kVertexOut; ++p) ptrs[p] = planes[p].data();
+    const auto bits = [](float f) { return std::bit_cast<uint32_t>(f); };
+    const auto rounded = [](float a, float b) { return float(double(a) - double(b)); };
+    std::vector<const Kernels*> setups = {nullptr}; // null: setup.cpp's scalar code
+    for (const IsaKernels& isa : isaLevels())
+        if (isa.wide->setup) setups.push_back(isa.wide);
+    for (const Kernels* k : setups) {
+        TriList tris;
+        if (k)
+            setupTriangles(*k, ptrs, nullptr, 0, triangles, {64, 64, 0}, tris);
+        else
+            setupTriangles(ptrs, nullptr, 0, triangles, {64, 64, 0}, tris);
+        ASSERT_EQ(tris.size(), triangles);
+        size_t swapped = 0, subnormal = 0;
+        for (size_t t = 0; t < triangles; ++t) {
+            const auto vary = [&](int q, int c) {
+                return planes[kOutVaryings + q][3 * t + size_t(c)];
+            };
+            // The record's vertex 1 is the triangle's 1 or (wound the other way) its 2.
+            bool inOrder = true;
+            for (int q = 0; q < kVaryings; ++q)
+                inOrder = inOrder && bits(tris[t].d1[q]) == bits(rounded(vary(q, 1), vary(q, 0)));
+            const int one = inOrder ? 1 : 2;
+            swapped += one == 2;
+            for (int q = 0; q < kVaryings; ++q) {
+                const float d1 = rounded(vary(q, one), vary(q, 0));
+                const float d2 = rounded(vary(q, 3 - one), vary(q, 0));
+                subnormal += std::fpclassify(d1) == FP_SUBNORMAL;
+                ASSERT_EQ(bits(tris[t].v0[q]), bits(vary(q, 0))) << t << " " << q;
+                ASSERT_EQ(bits(tris[t].d1[q]), bits(d1))
+                    << "triangle " << t << " varying " << q << ": " << vary(q, one) << " - "
+                    << vary(q, 0) << (k ? " (lanes)" : " (scalar)");
+                ASSERT_EQ(bits(tris[t].d2[q]), bits(d2))
+                    << "triangle " << t << " varying " << q << ": " << vary(q, 3 - one) << " - "
+                    << vary(q, 0) << (k ? " (lanes)" : " (scalar)");
+            }
+        }
+        EXPECT_EQ(swapped, triangles / 2) << "half the triangles are wound the other way";
+        EXPECT_GT(subnormal, 0u) << "some differences are subnormal";
     }
 }
 

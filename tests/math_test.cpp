@@ -246,27 +246,5 @@ TEST(LanePermutations, CompressAndExpandAreInverseForEveryMask) {
     }
 }
 
-// Setup (setup.cpp) takes the differences of a triangle's float varyings in float where it
-// used to take them in double and round: the same bits (setup.cpp argues it for every pair;
-// sampled here over all finite exponents, subnormals included, with gaps of 0 to 40).
-TEST(SetupMath, FloatDifferenceEqualsRoundedDoubleDifference) {
-    std::mt19937 rng(7);
-    std::uniform_int_distribution<uint32_t> mantissa(0, (1u << 23) - 1);
-    std::uniform_int_distribution<int> exponent(0, 254), gap(0, 40), sign(0, 1);
-    const auto make = [&](int e) {
-        return std::bit_cast<float>(uint32_t(sign(rng)) << 31 | uint32_t(e) << 23 | mantissa(rng));
-    };
-    int differing = 0;
-    for (int i = 0; i < 2000000; ++i) {
-        const int e = exponent(rng);
-        const float a = make(e), b = make(std::max(0, e - gap(rng)));
-        const float inFloat = a - b, inDouble = float(double(a) - double(b));
-        differing += std::bit_cast<uint32_t>(inFloat) != std::bit_cast<uint32_t>(inDouble);
-        const float back = b - a, backDouble = float(double(b) - double(a));
-        differing += std::bit_cast<uint32_t>(back) != std::bit_cast<uint32_t>(backDouble);
-    }
-    EXPECT_EQ(differing, 0);
-}
-
 } // namespace
 } // namespace gz::mathtest
