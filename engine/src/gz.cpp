@@ -11,6 +11,8 @@
 #include <cmath>
 #include <thread>
 
+#include <tbb/global_control.h>
+#include <tbb/info.h>
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 
@@ -60,17 +62,27 @@ struct Gz::Snapshot {
 struct Gz::Impl {
     explicit Impl(const Options& o)
         : options(o), isa(resolveIsa(o.isa)), kernels(&kernelsFor(isa, o.backend)),
-          threads(threadCount(o.threads)), arena(threads) {}
+          threads(threadCount(o.threads, o.oversubscribe)), parallelism(allowParallelism(threads)),
+          arena(threads) {}
 
-    static int threadCount(int requested) {
+    static int threadCount(int requested, bool oversubscribe) {
         const int hardware = std::max(1, int(std::thread::hardware_concurrency()));
-        return requested > 0 ? std::min(requested, hardware) : hardware;
+        if (requested <= 0) return hardware;
+        return oversubscribe ? requested : std::min(requested, hardware);
+    }
+    // oneTBB gives an arena no more threads than its default parallelism (the hardware's)
+    // unless a global_control allows more.
+    static std::unique_ptr<tbb::global_control> allowParallelism(int threads) {
+        if (threads <= tbb::info::default_concurrency()) return nullptr;
+        return std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism,
+                                                     size_t(threads));
     }
 
     Options options;
     Isa isa;
     const Kernels* kernels;
     int threads;
+    std::unique_ptr<tbb::global_control> parallelism; // oversubscribed only
     tbb::task_arena arena;
     State st;
     Frame frame;

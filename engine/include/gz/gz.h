@@ -54,6 +54,9 @@ struct Options {
     Backend backend = Backend::Simd;
     Isa isa = Isa::Auto;
     int threads = 0; // 0 = all hardware threads; more than the hardware has are not started
+    // Start `threads` even beyond the hardware's (for tests of the thread count's independence).
+    // Raises oneTBB's process-wide max_allowed_parallelism to `threads` while this Gz lives.
+    bool oversubscribe = false;
 };
 
 struct FrameStats {
