@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstddef>
 #include <set>
@@ -288,6 +289,42 @@ Draw fullFrame(double z, RGBA color, bool depthTest) {
 
 const RGBA kRed = {1, 0, 0, 1};
 const RGBA kGreen = {0, 1, 0, 1};
+
+// `close` marks the pixels a float renderer may decide otherwise, and only those: centers within
+// two snapping steps of an edge, depth tests between depths within 1e-5.
+TEST(Reference, CloseMarksOnlyPixelsDecidedWithoutMargin) {
+    const auto closeColumns = [](double edgeX) {
+        // A triangle whose left edge is the vertical x = edgeX, the other two far outside.
+        const Draw d =
+            makeDraw({atPixel(16, 4, edgeX, -8), atPixel(16, 4, edgeX, 12), atPixel(16, 4, 40, 2)});
+        const Image img = gzref::render(makeFrame(16, 4, {d}));
+        std::set<int> columns;
+        for (int py = 0; py < 4; ++py)
+            for (int px = 0; px < 16; ++px)
+                if (img.close[idx(img, px, py)]) columns.insert(px);
+        return columns;
+    };
+    EXPECT_EQ(closeColumns(4.5), std::set<int>{4});             // through the centers
+    EXPECT_EQ(closeColumns(4.5 + 2.0 / 256), std::set<int>{4}); // two steps right of them
+    EXPECT_EQ(closeColumns(4.5 - 2.0 / 256), std::set<int>{4}); // two steps left
+    EXPECT_TRUE(closeColumns(4.5 + 3.0 / 256).empty());
+    EXPECT_TRUE(closeColumns(4.25).empty());
+
+    const auto closePixels = [](double z1, double z2) {
+        const Image img = gzref::render(
+            makeFrame(4, 4, {fullFrame(z1, kRed, true), fullFrame(z2, kGreen, true)}));
+        return std::count(img.close.begin(), img.close.end(), 1);
+    };
+    EXPECT_EQ(closePixels(0.25, 0.25), 16);
+    EXPECT_EQ(closePixels(0.25, 0.25 - 0.9e-5), 16); // nearer by less than 1e-5: still close
+    EXPECT_EQ(closePixels(0.25, 0.25 + 0.9e-5), 16); // farther by less
+    EXPECT_EQ(closePixels(0.25, 0.25 - 2e-5), 0);
+    EXPECT_EQ(closePixels(0.25, 0.3), 0);
+    // Without the depth test nothing is compared.
+    const Image img = gzref::render(
+        makeFrame(4, 4, {fullFrame(0.25, kRed, false), fullFrame(0.25, kGreen, false)}));
+    EXPECT_EQ(std::count(img.close.begin(), img.close.end(), 1), 0);
+}
 
 TEST(Reference, DepthTestNearerWinsRegardlessOfOrder) {
     // Red at z = -0.5 (d = 0.5, nearer), green at z = 0.5 (d = -0.5).

@@ -224,6 +224,7 @@ void writeFragment(const DrawState& state, Image& image, int px, int py, double 
 
     // Depth test: strictly nearer (larger d) wins; only then is depth written.
     if (draw.depthTest) {
+        if (std::fabs(depth - image.depth[index]) <= kCloseInDepth) image.close[index] = 1;
         if (!(depth > image.depth[index])) return;
         image.depth[index] = depth;
     }
@@ -292,21 +293,33 @@ void drawTriangle(const DrawState& state, Image& image, const ClipVertex& a, con
     const int y0 = clampToInt(std::ceil((double(minY) - 128.0) / 256.0), 0, image.height - 1);
     const int y1 = clampToInt(std::floor((double(maxY) - 128.0) / 256.0), 0, image.height - 1);
 
-    // 6. Visit every pixel center of the box.
-    for (int py = y0; py <= y1; ++py) {
-        for (int px = x0; px <= x1; ++px) {
+    // Edge lengths in grid units: E / length is the distance to the edge in grid units.
+    double edgeLength[3];
+    for (int k = 0; k < 3; ++k) {
+        const ScreenVertex& i = sv[(k + 1) % 3];
+        const ScreenVertex& j = sv[(k + 2) % 3];
+        edgeLength[k] = std::hypot(double(j.X - i.X), double(j.Y - i.Y));
+    }
+
+    // 6. Visit every pixel center of the box (and one pixel around it, for closeness).
+    for (int py = std::max(y0 - 1, 0); py <= std::min(y1 + 1, image.height - 1); ++py) {
+        for (int px = std::max(x0 - 1, 0); px <= std::min(x1 + 1, image.width - 1); ++px) {
             const std::int64_t sx = std::int64_t(px) * 256 + 128;
             const std::int64_t sy = std::int64_t(py) * 256 + 128;
 
             // Edge functions: e[k] for the edge opposite vertex k.
             EdgeInt e[3];
             bool covered = true;
+            double inside = 1e300; // the signed distance in pixels to the nearest edge
             for (int k = 0; k < 3; ++k) {
                 const ScreenVertex& i = sv[(k + 1) % 3];
                 const ScreenVertex& j = sv[(k + 2) % 3];
                 e[k] = edgeFunction(i.X, i.Y, j.X, j.Y, sx, sy);
                 covered = covered && insideEdge(e[k], topLeft[k]);
+                inside = std::min(inside, double(e[k]) / edgeLength[k] / 256.0);
             }
+            if (std::fabs(inside) <= kCloseToEdge)
+                image.close[static_cast<std::size_t>(py) * image.width + px] = 1;
             if (!covered) continue;
 
             // Screen-space barycentrics.
@@ -414,6 +427,7 @@ Image render(const Frame& frame) {
     // Clear.
     image.rgba.resize(pixels * 4);
     image.depth.assign(pixels, frame.clearDepth);
+    image.close.assign(pixels, 0);
     for (std::size_t i = 0; i < pixels; ++i)
         for (int k = 0; k < 4; ++k) image.rgba[i * 4 + k] = frame.clearColor[k];
     if (pixels == 0) return image;

@@ -55,11 +55,19 @@ struct Frame {
 
 /// Render result. Row 0 is the top row; pixel (px, py) is at index py*width + px.
 /// `rgba` holds 4 unclamped doubles per pixel, `depth` 1 double per pixel.
+/// `close` marks (1) the pixels where a renderer computing in float may decide otherwise: the
+/// pixel center lies within kCloseToEdge pixels of an edge of a triangle that (nearly) covers
+/// it, or a depth test there compared depths within kCloseInDepth of each other.
 struct Image {
     int width = 0, height = 0;
     std::vector<double> rgba;
     std::vector<double> depth;
+    std::vector<unsigned char> close;
 };
+
+/// Two snapping steps (a vertex within float rounding of a step of the 1/256 grid may snap to
+/// either side) and a depth difference far above float rounding of API depths in [-1, 1].
+constexpr double kCloseToEdge = 2.0 / 256, kCloseInDepth = 1e-5;
 
 /// Renders the frame: clear, then every draw in order, every triangle in order.
 Image render(const Frame& frame);
