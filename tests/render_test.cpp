@@ -1,5 +1,6 @@
 // Whole images: both backends bit for bit, both against the textbook reference, thread counts,
 // and the seed's four teapot images.
+#include "pipeline_limits.h"
 #include "scenes.h"
 #include "tris.h"
 
@@ -7,6 +8,10 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <thread>
 
 namespace {
 
@@ -15,25 +20,31 @@ using namespace gztest;
 // The agreement both backends must reach with the reference. The kernels compute in float (with
 // a polynomial pow, good to ~1e-7 relative), the reference in double: saved 8-bit values differ
 // by one step where a value lies near a rounding boundary, so a difference of 1/255 is allowed
-// everywhere. Larger differences are allowed on at most 0.1% of the pixels: where a pixel center
-// lies within float rounding of an edge or two surfaces lie within float rounding in depth,
-// the two renderers may pick different triangles.
+// everywhere. Larger differences are allowed only where the reference marks a pixel `close`
+// (its center within two snapping steps of an edge, or a depth test between depths within
+// 1e-5): there the float and double renderers may pick different triangles, and then the
+// colors differ by anything. Those pixels may be at most 0.1% of the frame.
 constexpr double kMaxFractionOffByMoreThanOne = 0.001;
 
-void expectAgreesWithReference(const gz::Image& img, const gzref::Image& ref,
-                               const std::string& what) {
+Agreement expectAgreesWithReference(const gz::Image& img, const gzref::Image& ref,
+                                    const std::string& what) {
     const Agreement a = compare(img, ref);
+    EXPECT_EQ(a.offAndNotClose, 0u)
+        << what << ": " << a.offAndNotClose
+        << " pixels differ by more than 1/255 where the reference decides with a margin";
     EXPECT_LE(double(a.offByMoreThanOne), kMaxFractionOffByMoreThanOne * double(a.pixels))
         << what << ": " << a.offByMoreThanOne << " of " << a.pixels
         << " pixels differ by more than 1/255 (max " << a.maxDifference << ", PSNR " << a.psnr
         << ")";
     ::testing::Test::RecordProperty(what + "_psnr", std::to_string(a.psnr));
-    std::printf("%-28s PSNR %6.2f dB, %zu px off by >1/255, max %d\n", what.c_str(), a.psnr,
-                a.offByMoreThanOne, a.maxDifference);
+    std::printf("%-28s PSNR %6.2f dB, %zu px off by >1/255, max %d (%zu px close)\n", what.c_str(),
+                a.psnr, a.offByMoreThanOne, a.maxDifference, a.close);
+    return a;
 }
 
 // Every ISA level's simd and scalar images are bit-identical; each agrees with the reference.
-void checkScene(const SceneSpec& scene, const std::string& what, size_t minCovered) {
+// Returns, per backend of allBackends(), the pixels off by more than 1/255.
+std::vector<size_t> checkScene(const SceneSpec& scene, const std::string& what, size_t minCovered) {
     const gzref::Image ref = renderReference(scene);
     size_t covered = 0;
     const glm::vec4& clear = scene.clearColor;
@@ -43,14 +54,17 @@ void checkScene(const SceneSpec& scene, const std::string& what, size_t minCover
     EXPECT_GE(covered, minCovered) << what << ": the scene should cover the frame";
     const std::vector<gz::Options> backends = allBackends();
     std::vector<gz::Image> images;
+    std::vector<size_t> off;
     for (const gz::Options& o : backends) {
         images.push_back(renderGz(scene, o));
-        expectAgreesWithReference(images.back(), ref, what + " " + describe(o));
+        off.push_back(expectAgreesWithReference(images.back(), ref, what + " " + describe(o))
+                          .offByMoreThanOne);
     }
     for (size_t i = 0; i + 1 < backends.size(); i += 2) // pairs: simd, scalar of one ISA
         EXPECT_TRUE(sameBits(images[i], images[i + 1]))
             << what << ": " << describe(backends[i]) << " and " << describe(backends[i + 1])
             << " differ";
+    return off;
 }
 
 const gz::Mesh& teapot() {
@@ -58,11 +72,17 @@ const gz::Mesh& teapot() {
     return mesh;
 }
 
+// The README's figure: every pixel of all four images is within one 8-bit step of the reference.
 TEST(SeedScene, FourTeapotsMatchAcrossBackendsAndReference) {
     for (bool phong : {false, true})
-        for (int image : {1, 2})
-            checkScene(seedScene(teapot(), phong, image),
-                       std::string(phong ? "Phong" : "Gouraud") + std::to_string(image), 10000);
+        for (int image : {1, 2}) {
+            const std::string what =
+                std::string(phong ? "Phong" : "Gouraud") + std::to_string(image);
+            const std::vector<size_t> off =
+                checkScene(seedScene(teapot(), phong, image), what, 10000);
+            for (size_t b = 0; b < off.size(); ++b)
+                EXPECT_EQ(off[b], 0u) << what << " " << describe(allBackends()[b]);
+        }
 }
 
 TEST(SeedScene, PhongAndGouraudCoverTheSamePixelsButShadeThemDifferently) {
@@ -108,28 +128,92 @@ SceneSpec randomScene(uint32_t seed, bool perspective, bool lighting, bool phong
     return s;
 }
 
+// The README's figure: the twelve random scenes are within 1/255 of the reference on every
+// pixel but one, on each backend.
 TEST(RandomScenes, MatchAcrossBackendsAndReference) {
+    std::vector<size_t> off(allBackends().size(), 0);
     uint32_t seed = 10;
     for (bool perspective : {false, true})
         for (int mode = 0; mode < 3; ++mode) // colors only, Gouraud, Phong
             for (bool depth : {true, false}) {
                 const std::string what = std::string(perspective ? "persp" : "ortho") + " mode" +
                                          std::to_string(mode) + (depth ? " depth" : "");
-                checkScene(randomScene(seed++, perspective, mode > 0, mode == 2, depth), what,
-                           3000);
+                const std::vector<size_t> o = checkScene(
+                    randomScene(seed++, perspective, mode > 0, mode == 2, depth), what, 3000);
+                for (size_t b = 0; b < off.size(); ++b) off[b] += o[b];
             }
+    for (size_t b = 0; b < off.size(); ++b)
+        EXPECT_LE(off[b], 1u) << describe(allBackends()[b]) << ": pixels off by more than 1/255";
 }
 
+// The CPU time in ns each thread of this process has run, by thread id (Linux schedstat); empty
+// where the kernel does not keep it.
+std::map<long, uint64_t> threadCpuTimes() {
+    std::map<long, uint64_t> times;
+    std::error_code ec;
+    for (const auto& e : std::filesystem::directory_iterator("/proc/self/task", ec)) {
+        std::ifstream in(e.path() / "schedstat");
+        uint64_t ns = 0;
+        if (in >> ns) times[std::stol(e.path().filename().string())] = ns;
+    }
+    return times;
+}
+
+// Threads that ran between two readings (new ones count when they ran at all).
+int threadsThatRan(const std::map<long, uint64_t>& before, const std::map<long, uint64_t>& after) {
+    int ran = 0;
+    for (const auto& [tid, ns] : after) {
+        const auto it = before.find(tid);
+        ran += ns > (it == before.end() ? 0 : it->second);
+    }
+    return ran;
+}
+
+// The same bits on 1, 2, 3 and 8 threads. Counts beyond the hardware's are clamped to it unless
+// oversubscribed, so on a 2-core machine 3 and 8 run only oversubscribed; the test checks that
+// they do, from the CPU time of this process's threads: at least N threads ran while one Gz of
+// N threads rendered (a frame of 60 tiles, so that every thread finds tiles to take; rendered
+// up to 20 times, since oneTBB starts its workers as the work asks for them).
 TEST(Threads, ImageDoesNotDependOnThreadCount) {
-    const SceneSpec scene = randomScene(99, true, true, true, true);
+    SceneSpec scene = randomScene(99, true, true, true, true);
+    scene.width *= 4, scene.height *= 4; // 628 x 332: 10 x 6 tiles
     gz::Options one;
     one.threads = 1;
     const gz::Image base = renderGz(scene, one);
-    for (int threads : {2, 3, 8}) {
+    const bool observable = !threadCpuTimes().empty();
+    for (int threads : {1, 2, 3, 8}) {
         gz::Options o;
         o.threads = threads;
-        EXPECT_TRUE(sameBits(base, renderGz(scene, o))) << threads << " threads";
+        o.oversubscribe = true;
+        gz::Gz gz(o);
+        EXPECT_EQ(gz.threads(), threads);
+        int ran = 0, renderings = 0;
+        for (; renderings < 20 && ran < threads; ++renderings) {
+            const auto before = threadCpuTimes();
+            drawScene(gz, scene);
+            ran = std::max(ran, threadsThatRan(before, threadCpuTimes()));
+        }
+        std::printf("%d threads: %d ran (in %d renderings)\n", threads, ran, renderings);
+        if (observable) {
+            EXPECT_GE(ran, threads) << "threads that rendered";
+        }
+        EXPECT_TRUE(sameBits(base, gz.toImage())) << threads << " threads";
     }
+    if (!observable) GTEST_SKIP() << "no /proc/self/task/*/schedstat: thread counts not checked";
+}
+
+// Without oversubscription a request is clamped to the hardware's threads; 0 asks for all.
+TEST(Threads, CountsAreClampedToTheHardware) {
+    const int hardware = std::max(1, int(std::thread::hardware_concurrency()));
+    for (int requested : {0, 1, 2, 3, 8, 1000}) {
+        gz::Options o;
+        o.threads = requested;
+        EXPECT_EQ(gz::Gz(o).threads(), requested == 0 ? hardware : std::min(requested, hardware))
+            << requested;
+    }
+    gz::Options all;
+    all.oversubscribe = true;
+    EXPECT_EQ(gz::Gz(all).threads(), hardware) << "0 with oversubscribe: the hardware's";
 }
 
 TEST(Draws, IndexedMeshRendersLikeItsExpansion) {
@@ -245,13 +329,54 @@ TEST(Deferred, HiddenFragmentsAreNotLit) {
     }
 }
 
+// More triangles than the engine keeps pending (limits::kMaxPendingTriangles): one draw of 2.5
+// times the limit, and four draws of half the limit and one. A draw renders the pending
+// triangles once its setup of a block of up to the limit leaves at least that many pending
+// (some are culled, so not always after the first block): in the middle of the one draw and
+// after the third of the four. Without the depth test the last triangle drawn over a pixel must
+// still win: as in the reference for the one draw, and for the four as when each is rendered
+// before the next is submitted. That the rendering in between ran shows in the same draws lit
+// per fragment under the depth test: each rendering of the pending triangles lights the
+// fragments visible then, so with one in between more are lit than there are covered pixels
+// (without one exactly as many, Deferred.HiddenFragmentsAreNotLit).
 TEST(Draws, ManyDrawsPastThePendingLimitKeepSubmissionOrder) {
-    // More triangles than the engine keeps pending, without depth test: the last one drawn over
-    // a pixel must win, as in the reference.
-    SceneSpec s = randomScene(7, false, false, false, false);
-    s.draws[0].mesh = randomMesh(8, 70000, 2.5f);
-    const gz::Image img = renderGz(s, {});
-    expectAgreesWithReference(img, renderReference(s), "70k triangles");
+    constexpr size_t kLimit = size_t(gz::limits::kMaxPendingTriangles);
+    for (const bool oneDraw : {true, false}) {
+        SceneSpec s = randomScene(7, false, false, false, false);
+        DrawSpec d = s.draws[0];
+        d.transforms = [](gz::Gz& gz) { // small triangles, so the reference keeps up
+            gz.lookAt({1, 2, 5}, {0, 0, 0}, {0, 1, 0});
+            gz.orthographic(-3.5f, 3.5f, -2, 2, 1, 9);
+            gz.scale({0.15f, 0.105f, 0.195f});
+        };
+        s.draws.clear();
+        size_t triangles = 0;
+        for (int i = 0; i < (oneDraw ? 1 : 4); ++i) {
+            const size_t n = oneDraw ? kLimit * 5 / 2 : kLimit / 2 + 1;
+            d.mesh = randomMesh(uint32_t(8 + i), int(n), 16.f);
+            s.draws.push_back(d);
+            triangles += n;
+        }
+        const std::string what = oneDraw ? "2.5x pending, one draw" : "2x pending, 4 draws";
+        const gz::Image img = renderGz(s, {});
+        if (oneDraw) {
+            expectAgreesWithReference(img, renderReference(s), what);
+        } else {
+            SceneSpec eager = s;
+            eager.finishEachDraw = true;
+            EXPECT_TRUE(sameBits(img, renderGz(eager, {}))) << what;
+        }
+
+        for (DrawSpec& p : s.draws) p.lighting = p.phong = p.depthTest = true;
+        std::vector<float> depth;
+        gz::FrameStats st;
+        renderGz(s, {}, &depth, &st);
+        const auto covered = uint64_t(
+            std::count_if(depth.begin(), depth.end(), [&](float z) { return z != s.clearDepth; }));
+        EXPECT_EQ(st.triangles, triangles) << what;
+        EXPECT_GT(covered, 5000u) << what;
+        EXPECT_GT(st.lit, covered) << what << ": no rendering before the end";
+    }
 }
 
 } // namespace

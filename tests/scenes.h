@@ -44,10 +44,8 @@ inline gzref::Mat4 toRef(const glm::dmat4& m) {
     return r;
 }
 
-// Renders with the engine through the facade.
-inline gz::Image renderGz(const SceneSpec& s, const gz::Options& o,
-                          std::vector<float>* depth = nullptr, gz::FrameStats* stats = nullptr) {
-    gz::Gz gz(o);
+// Renders the scene with a Gz (from initFrameSize on) and finishes the rendering.
+inline void drawScene(gz::Gz& gz, const SceneSpec& s) {
     gz.initFrameSize(s.width, s.height);
     gz.clearColor(s.clearColor);
     gz.clearDepth(s.clearDepth);
@@ -63,6 +61,14 @@ inline gz::Image renderGz(const SceneSpec& s, const gz::Options& o,
         gz.drawMesh(d.mesh);
         if (s.finishEachDraw) gz.finish();
     }
+    gz.finish();
+}
+
+// Renders with the engine through the facade.
+inline gz::Image renderGz(const SceneSpec& s, const gz::Options& o,
+                          std::vector<float>* depth = nullptr, gz::FrameStats* stats = nullptr) {
+    gz::Gz gz(o);
+    drawScene(gz, s);
     if (depth) *depth = gz.depthImage();
     if (stats) *stats = gz.stats();
     return gz.toImage();
@@ -112,6 +118,8 @@ inline bool sameBits(const gz::Image& a, const gz::Image& b) {
 struct Agreement {
     size_t pixels = 0;
     size_t offByMoreThanOne = 0; // pixels with some channel more than 1/255 away
+    size_t offAndNotClose = 0;   // of those, pixels the reference does not mark `close`
+    size_t close = 0;            // pixels the reference marks `close`
     int maxDifference = 0;       // in 1/255 steps, over all pixels
     double psnr = 0;
 };
@@ -129,7 +137,8 @@ inline Agreement compare(const gz::Image& img, const gzref::Image& ref) {
             if (c < 3) sq += double(x - y) * (x - y);
         }
         a.maxDifference = std::max(a.maxDifference, worst);
-        if (worst > 1) ++a.offByMoreThanOne;
+        if (worst > 1) ++a.offByMoreThanOne, a.offAndNotClose += !ref.close[p];
+        a.close += ref.close[p];
     }
     const double mse = sq / (3.0 * a.pixels);
     a.psnr = mse == 0 ? 99.0 : 10 * std::log10(255.0 * 255.0 / mse);
