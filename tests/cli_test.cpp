@@ -12,6 +12,7 @@
 #include <sstream>
 #include <string>
 #include <string_view>
+#include <thread>
 #include <vector>
 
 #include <sys/wait.h>
@@ -106,6 +107,15 @@ std::map<std::string, std::string> parseFlatJson(const std::string& s) {
         if (i < s.size() && s[i] == '}' && i + 1 == s.size()) return out;
         return {};
     }
+}
+
+// Whether this CPU runs an ISA level's kernels (as gz::isaSupported decides it).
+bool cpuRuns(const std::string& isa) {
+    __builtin_cpu_init();
+    const bool avx2 = __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma");
+    return isa == "avx2"     ? avx2
+           : isa == "avx512" ? avx2 && __builtin_cpu_supports("avx512f")
+                             : true;
 }
 
 class Cli : public ::testing::Test {
@@ -246,8 +256,58 @@ TEST_F(Cli, DefaultsWriteBesideTheScriptAndReportAllThreads) {
     EXPECT_TRUE(fs::exists(dir_ / "sub" / "a.png"));
     auto stats = parseFlatJson(r.out.substr(0, r.out.find('\n')));
     EXPECT_EQ(stats["backend"], "simd");
-    EXPECT_GE(std::stoi(stats["threads"]), 1);
+    EXPECT_EQ(std::stoi(stats["threads"]), int(std::max(1u, std::thread::hardware_concurrency())));
     EXPECT_EQ(run({s}).out, ""); // no --stats: quiet
+}
+
+TEST_F(Cli, ThreadCountsAreClampedToTheHardware) {
+    const std::string s = script("ok.scene", kFrame + "save a.png\n");
+    const int hardware = int(std::max(1u, std::thread::hardware_concurrency()));
+    for (const int requested : {8}) {
+        const Result r = run({s, "--stats", "--threads", std::to_string(requested)});
+        ASSERT_EQ(r.code, 0) << r.err;
+        EXPECT_TRUE(r.err.empty()) << r.err;
+        EXPECT_EQ(std::stoi(parseFlatJson(r.out.substr(0, r.out.find('\n')))["threads"]),
+                  std::min(requested, hardware))
+            << requested;
+    }
+}
+
+// Every --isa value: the levels this CPU runs render, the others are bad input naming the
+// level. The choice reaches the kernels: the seed's perspective Gouraud teapot differs in a few
+// 8-bit values between the baseline (no FMA) and AVX2, and auto renders as the best level.
+TEST_F(Cli, EveryIsaValue) {
+    const std::string s = script("isa.scene", "initFrameSize 320 240\n"
+                                              "clearDepth -100\n"
+                                              "enable DEPTH_TEST LIGHTING\n"
+                                              "addLight 0 -1 0 1 0.1 0.1\n"
+                                              "addLight -1 0 0 0.1 1 0.1\n"
+                                              "addLight 0 0 -1 0.1 0.1 1\n"
+                                              "material 0.1 0.3 0.6 3\n"
+                                              "clear\n"
+                                              "lookAt 3 3 3 0 0 0 0 1 0\n"
+                                              "perspective 50 1.3333 1 10\n"
+                                              "rotate 45 1 0 0\n"
+                                              "translate 0 -1 0\n"
+                                              "draw " GZ_DATA_DIR "/teapot.tris\n"
+                                              "save a.ppm\n");
+    std::map<std::string, std::string> images;
+    for (const std::string isa : {"auto", "avx512", "avx2", "baseline"}) {
+        const Result r = run({s, "--isa", isa, "--out-dir", (dir_ / isa).string()});
+        const bool runs = isa == "auto" || isa == "baseline" || cpuRuns(isa);
+        if (!runs) {
+            expectBadInput(r, "", isa == "avx512" ? "AVX-512" : "AVX2");
+            continue;
+        }
+        ASSERT_EQ(r.code, 0) << isa << ": " << r.err;
+        images[isa] = readAll(dir_ / isa / "a.ppm");
+        EXPECT_GT(images[isa].size(), 320u * 240 * 3) << isa;
+    }
+    const std::string best = cpuRuns("avx512") ? "avx512" : cpuRuns("avx2") ? "avx2" : "baseline";
+    EXPECT_TRUE(images["auto"] == images[best]) << "auto renders unlike " << best;
+    if (images.count("avx2")) {
+        EXPECT_TRUE(images["baseline"] != images["avx2"]) << "--isa did not reach the kernels";
+    }
 }
 
 TEST_F(Cli, MalformedScriptIsOneLineAndWritesNothing) {
@@ -299,12 +359,14 @@ TEST_F(Cli, FailingRunsDoNotClobberExistingImages) {
     const std::string parseError = script("p.scene", kFrame + "save a.png\nscale 1\n");
     expectBadInput(run({parseError, "--out-dir", out.string()}), parseError + ":6: ", "expected");
     const std::string runError = script("r.scene", kFrame + "popMatrix\nsave a.png\n");
-    expectBadInput(run({runError, "--out-dir", out.string()}), runError + ":5: ", "");
+    expectBadInput(run({runError, "--out-dir", out.string()}),
+                   runError + ":5: ", "popMatrix on an empty matrix stack");
     EXPECT_EQ(readAll(out / "a.png"), "earlier a");
 
     // Saves a.png, then fails before saving b.png: a.png is the new image, b.png untouched.
     const std::string late = script("l.scene", kFrame + "save a.png\npopMatrix\nsave b.png\n");
-    expectBadInput(run({late, "--out-dir", out.string()}), late + ":6: ", "");
+    expectBadInput(run({late, "--out-dir", out.string()}),
+                   late + ":6: ", "popMatrix on an empty matrix stack");
     const std::string a = readAll(out / "a.png");
     EXPECT_EQ(a.substr(1, 3), "PNG");
     EXPECT_EQ(readAll(out / "b.png"), "earlier b");

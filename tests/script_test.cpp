@@ -4,8 +4,12 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <chrono>
 #include <filesystem>
 #include <functional>
+
+#include <glm/gtc/matrix_transform.hpp>
 
 namespace gz::script {
 namespace {
@@ -283,12 +287,14 @@ const std::string kFrame = "initFrameSize 16 8\n"
 
 TEST(ScriptRun, DrawBeforeInitFrameSizeNamesTheLine) {
     Recorder rec;
-    expectRunError("orthographic -1 1 -1 1 -1 1\n\ndraw tri.tris\n", "run.scene:3: ", "", rec);
+    expectRunError("orthographic -1 1 -1 1 -1 1\n\ndraw tri.tris\n",
+                   "run.scene:3: ", "draw before initFrameSize", rec);
 }
 
 TEST(ScriptRun, PopMatrixOnAnEmptyStackNamesTheLine) {
     Recorder rec;
-    expectRunError(kFrame + "pushMatrix\npopMatrix\npopMatrix\n", "run.scene:7: ", "", rec);
+    expectRunError(kFrame + "pushMatrix\npopMatrix\npopMatrix\n",
+                   "run.scene:7: ", "popMatrix on an empty matrix stack", rec);
 }
 
 TEST(ScriptRun, MeshErrorsNameTheDrawAndComeBeforeAnyFrame) {
@@ -300,7 +306,8 @@ TEST(ScriptRun, MeshErrorsNameTheDrawAndComeBeforeAnyFrame) {
 
 TEST(ScriptRun, LaterErrorsComeAfterEarlierSaves) {
     Recorder rec;
-    expectRunError(kFrame + "save a.png\npopMatrix\n", "run.scene:6: ", "", rec);
+    expectRunError(kFrame + "save a.png\npopMatrix\n",
+                   "run.scene:6: ", "popMatrix on an empty matrix stack", rec);
     EXPECT_EQ(rec.saves, (std::vector<std::string>{"a.png"}));
 }
 
@@ -351,29 +358,61 @@ TEST(ScriptRun, SavesIntoTheOutputFolderAndReportsEachFrame) {
     EXPECT_EQ(out.images[0].width(), 16);
 }
 
+// Repeats re-render each frame from a snapshot of the state before it. Each frame moves the
+// model (translate 0.25 0 0, after an initFrameSize or clear that keeps the model matrix): were
+// a repeat to start from the state after the previous rendering, the moves would add up, the
+// second frame's triangle would be drawn elsewhere and the model matrix would end past 0.5.
+// The times reported are the best and median of the renderings: each rendering lies between two
+// progress reports (or the start of run() and the first), so the best is above 0 and at most the
+// shortest of those intervals, and the median at most their median.
 TEST(ScriptRun, RepeatReRendersEachFrameAndSavesOnce) {
     Recorder once, repeated;
-    const Script s =
-        parse(kFrame + "save one.png\nclear\ndraw tri.tris\nsave two.png\n", "run.scene");
+    const Script s = parse(kFrame + "translate 0.25 0 0\ndraw tri.tris\nsave one.png\n"
+                                    "clear\ntranslate 0.25 0 0\ndraw tri.tris\nsave two.png\n",
+                           "run.scene");
     Gz a, b;
     run(s, a, {}, once.host());
     RunOptions repeat;
     repeat.repeat = 4;
-    run(s, b, repeat, repeated.host());
+    Host host = repeated.host();
+    using Clock = std::chrono::steady_clock;
+    std::vector<std::vector<double>> intervals(2); // per frame, ms between progress reports
+    auto last = Clock::now();
+    int reports = 0;
+    host.onProgress = [&](size_t frame, size_t frames, int rendering, int renderings) {
+        const auto now = Clock::now();
+        EXPECT_EQ(frames, 2u);
+        EXPECT_EQ(renderings, 5);
+        EXPECT_EQ(rendering, reports % 5 + 1);
+        EXPECT_EQ(frame, size_t(reports / 5 + 1));
+        intervals[frame - 1].push_back(
+            std::chrono::duration<double, std::milli>(now - last).count());
+        last = now;
+        ++reports;
+    };
+    run(s, b, repeat, host);
+    EXPECT_EQ(reports, 10);
     EXPECT_EQ(repeated.saves, once.saves);
     ASSERT_EQ(repeated.reports.size(), 2u);
     for (size_t i = 0; i < 2; ++i) {
         const SaveReport& r = repeated.reports[i];
-        EXPECT_GE(r.msBest, 0);
+        ASSERT_EQ(intervals[i].size(), 5u);
+        std::vector<double> sorted = intervals[i];
+        std::sort(sorted.begin(), sorted.end());
+        EXPECT_GT(r.msBest, 0);
+        EXPECT_LE(r.msBest, sorted.front() + 1e-6) << "frame " << i + 1;
         EXPECT_LE(r.msBest, r.msMedian);
+        EXPECT_LE(r.msMedian, sorted[2] + 1e-6) << "frame " << i + 1;
         // Stats come from the first rendering, which the repeats do not change.
         EXPECT_EQ(r.triangles, once.reports[i].triangles);
         EXPECT_EQ(r.fragments, once.reports[i].fragments);
         EXPECT_EQ(repeated.images[i].data(), once.images[i].data());
     }
-    // The state after the repeats is the state after one rendering: the second frame (which
-    // clears, so it would show a difference only through state) matches too.
-    EXPECT_EQ(b.modelMatrix(), a.modelMatrix());
+    // The second frame's triangle lies 0.5 to the right of where it was drawn untranslated.
+    EXPECT_NE(once.images[0].data(), once.images[1].data());
+    const glm::dmat4 moved = glm::translate(glm::dmat4(1.0), glm::dvec3(0.5, 0, 0));
+    EXPECT_EQ(a.modelMatrix(), moved);
+    EXPECT_EQ(b.modelMatrix(), moved);
 }
 
 } // namespace
