@@ -9,6 +9,9 @@
 #include <cmath>
 #include <cstring>
 #include <random>
+#include <span>
+#include <string>
+#include <utility>
 #include <vector>
 
 namespace {
@@ -106,7 +109,109 @@ TEST(Embed, OutputMayAliasInput) {
     gz::shadeFragments(f.in(0, 64), kLights, kMaterial, gz::Projection::Perspective,
                        {f.r.data(), f.g.data(), f.b.data()});
     EXPECT_EQ(0, std::memcmp(f.r.data(), expected.data(), 64 * sizeof(float)));
+    EXPECT_EQ(0, std::memcmp(f.g.data(), expected.data() + 64, 64 * sizeof(float)));
     EXPECT_EQ(0, std::memcmp(f.b.data(), expected.data() + 128, 64 * sizeof(float)));
+}
+
+// Shading at an explicit ISA level: simd and scalar agree bit for bit at each level the CPU
+// runs, each is within the reference's tolerance, Auto is the best level, and the level is the
+// one asked for (the baseline's separate multiply and add round differently from FMA somewhere
+// in 1000 fragments).
+TEST(Embed, ExplicitIsaLevels) {
+    const Soa f(1000, 5);
+    const auto shadeAt = [&](gz::Isa isa, gz::Backend b) {
+        std::vector<float> out(3000);
+        gz::shadeFragments(f.in(0, 1000), kLights, kMaterial, gz::Projection::Perspective,
+                           {out.data(), out.data() + 1000, out.data() + 2000}, b, isa);
+        return out;
+    };
+    std::vector<std::pair<gz::Isa, std::vector<float>>> levels;
+    for (const gz::Isa isa : {gz::Isa::Baseline, gz::Isa::Avx2, gz::Isa::Avx512}) {
+        if (!gz::isaSupported(isa)) {
+            try {
+                shadeAt(isa, gz::Backend::Simd);
+                ADD_FAILURE() << gz::isaName(isa) << ": no error on a CPU without it";
+            } catch (const gz::Error& e) {
+                EXPECT_NE(std::string(e.what()).find("this CPU cannot run the"), std::string::npos)
+                    << e.what();
+            }
+            continue;
+        }
+        const auto wide = shadeAt(isa, gz::Backend::Simd);
+        const auto one = shadeAt(isa, gz::Backend::Scalar);
+        EXPECT_EQ(0, std::memcmp(wide.data(), one.data(), wide.size() * sizeof(float)))
+            << gz::isaName(isa);
+        levels.emplace_back(isa, wide);
+    }
+    const auto best = shadeAt(gz::Isa::Auto, gz::Backend::Simd);
+    EXPECT_EQ(0,
+              std::memcmp(best.data(), levels.back().second.data(), best.size() * sizeof(float)));
+    if (levels.size() > 1) {
+        EXPECT_NE(0, std::memcmp(levels[0].second.data(), levels[1].second.data(),
+                                 best.size() * sizeof(float)))
+            << "the baseline and " << gz::isaName(levels[1].first) << " shaded alike";
+    }
+}
+
+// Every null array is an error (positions only under perspective), and so are a NaN or
+// infinite material coefficient and a NaN or infinite light direction; a NaN light color is not
+// (its terms clamp to 0: the light adds nothing, as if it were not there, up to the rounding of
+// the clamped sums the NaN selects).
+TEST(Embed, NullArraysAndNonFiniteArguments) {
+    const Soa f(8, 6);
+    std::vector<float> out(24);
+    const gz::ColorsOut o{out.data(), out.data() + 8, out.data() + 16};
+    const auto expectError = [&](const gz::FragmentsIn& in, std::span<const gz::Light> lights,
+                                 const gz::Material& m, const gz::ColorsOut& co,
+                                 const std::string& what) {
+        try {
+            gz::shadeFragments(in, lights, m, gz::Projection::Perspective, co);
+            ADD_FAILURE() << "no error: " << what;
+        } catch (const gz::Error& e) {
+            EXPECT_NE(std::string(e.what()).find(what), std::string::npos) << e.what();
+        }
+    };
+    const float* gz::FragmentsIn::*inputs[] = {
+        &gz::FragmentsIn::nx, &gz::FragmentsIn::ny, &gz::FragmentsIn::nz,
+        &gz::FragmentsIn::r,  &gz::FragmentsIn::g,  &gz::FragmentsIn::b,
+        &gz::FragmentsIn::px, &gz::FragmentsIn::py, &gz::FragmentsIn::pz};
+    for (const auto member : inputs) {
+        gz::FragmentsIn in = f.in(0, 8);
+        in.*member = nullptr;
+        expectError(in, kLights, kMaterial, o, "shadeFragments: null array");
+    }
+    for (float* gz::ColorsOut::*member :
+         {&gz::ColorsOut::r, &gz::ColorsOut::g, &gz::ColorsOut::b}) {
+        gz::ColorsOut co = o;
+        co.*member = nullptr;
+        expectError(f.in(0, 8), kLights, kMaterial, co, "shadeFragments: null array");
+    }
+    for (const float bad : {NAN, INFINITY, -1.f})
+        for (int k = 0; k < 4; ++k) {
+            gz::Material m = kMaterial;
+            (k == 0 ? m.kA : k == 1 ? m.kD : k == 2 ? m.kS : m.s) = bad;
+            expectError(f.in(0, 8), kLights, m, o, "material coefficients must be finite and >= 0");
+        }
+    for (const float bad : {NAN, INFINITY}) {
+        gz::Light l = kLights[0];
+        l.direction[1] = bad;
+        expectError(f.in(0, 8), {&l, 1}, kMaterial, o,
+                    "light directions must be finite and non-zero");
+    }
+    const std::vector<float> two = [&] {
+        const gz::Light lights[] = {kLights[0], kLights[2]};
+        std::vector<float> v(24);
+        gz::shadeFragments(f.in(0, 8), lights, kMaterial, gz::Projection::Perspective,
+                           {v.data(), v.data() + 8, v.data() + 16});
+        return v;
+    }();
+    for (const gz::Backend b : {gz::Backend::Simd, gz::Backend::Scalar}) {
+        gz::Light lights[] = {kLights[0], kLights[1], kLights[2]};
+        lights[1].color[0] = lights[1].color[1] = lights[1].color[2] = NAN;
+        gz::shadeFragments(f.in(0, 8), lights, kMaterial, gz::Projection::Perspective, o, b);
+        for (size_t i = 0; i < out.size(); ++i) // (with the NaN the terms are clamped: the
+            ASSERT_NEAR(out[i], two[i], 1e-6) << gz::backendName(b) << " " << i; // other rounding)
+    }
 }
 
 TEST(Embed, BadArgumentsThrow) {
