@@ -9,6 +9,7 @@ target_link_libraries(gz_reference PRIVATE gz_options)
 # Unit tests: the engine only (no OpenImageIO, no assimp), one binary.
 add_executable(gz_test
     embed_test.cpp
+    facade_test.cpp
     image_test.cpp
     kernel_test.cpp
     math_test.cpp
