@@ -12,6 +12,9 @@ add_executable(gz_test
     facade_test.cpp
     image_test.cpp
     kernel_test.cpp
+    math_probe_avx2.cpp
+    math_probe_avx512.cpp
+    math_probe_sse2.cpp
     math_test.cpp
     raster_test.cpp
     reference_test.cpp
@@ -23,6 +26,11 @@ target_include_directories(gz_test PRIVATE ${PROJECT_SOURCE_DIR} ${PROJECT_SOURC
 target_link_libraries(gz_test PRIVATE gz_engine gz_reference gz_options GTest::gtest GTest::gtest_main)
 target_compile_definitions(gz_test PRIVATE GZ_DATA_DIR="${PROJECT_SOURCE_DIR}/data"
     GZ_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
+# The math probes at the AVX2 and AVX-512 levels, built with those levels' flags (their code is
+# in per-ISA namespaces, as the kernels', and runs only where the CPU has the ISA).
+set_source_files_properties(math_probe_avx2.cpp PROPERTIES COMPILE_OPTIONS "-mavx2;-mfma")
+set_source_files_properties(math_probe_avx512.cpp PROPERTIES COMPILE_OPTIONS
+    "-mavx2;-mfma;-mavx512f;-Wno-uninitialized;-Wno-maybe-uninitialized")
 gtest_discover_tests(gz_test DISCOVERY_TIMEOUT 60)
 
 # The CLI as a user runs it (exit codes, stderr, files): its own binary, driving gzrender.

@@ -1,10 +1,13 @@
 // math_test.cpp — the kernels' bounded-error math (shade.inl) against double precision, to the
-// bounds their comments state. shade.inl is built here once more at the baseline ISA, inside its
-// own namespace (gz::mathtest, so nothing meets the engine's copies at link time), and tested on
-// one lane: the wide lanes compute the same bits (kernel_test.cpp checks that at every ISA).
+// bounds their comments state, at every ISA level this CPU runs: through the probes of
+// math_probe.h, shade.inl built once more per level with that level's flags (FMA under AVX2,
+// AVX-512's 14-bit estimates), tested on one lane: the wide lanes compute the same bits
+// (kernel_test.cpp checks that at every ISA). shade.inl is also built here at the baseline,
+// inside its own namespace (gz::mathtest), for ShadeParams and the lane permutations.
 #define GZ_ISA mathtest
 #define GZ_ISA_FMA 0
 #include "kernels.h"
+#include "math_probe.h"
 #include "simd/cpu.h"
 #include "simd/lanes.h"
 
@@ -18,8 +21,14 @@ namespace gz::mathtest {
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <ostream>
 #include <random>
+#include <string>
 #include <vector>
+
+namespace gz::mathprobe {
+inline void PrintTo(const Probe& p, std::ostream* os) { *os << p.name; }
+} // namespace gz::mathprobe
 
 namespace gz::mathtest {
 namespace {
@@ -32,33 +41,39 @@ std::vector<float> sweep(float lo, float hi, uint32_t step) {
     return v;
 }
 
+// The bounds tests run at every ISA level this CPU runs, through the probes (math_probe.h).
+class KernelMathAtIsa : public testing::TestWithParam<mathprobe::Probe> {};
+
 // The largest error seen over a sweep, printed so the margins to the stated bounds show.
-TEST(KernelMath, Log2WithinItsBound) {
+TEST_P(KernelMathAtIsa, Log2WithinItsBound) {
+    const mathprobe::Probe& p = GetParam();
     // Series truncation (4.4e-8) and t's error (the reciprocal's 2^-22 relative, times
     // |t p| < 0.5): 2e-7 absolute; plus the rounding of the result and of the exponent sum.
     double worst = 0;
     for (const float x : sweep(std::numeric_limits<float>::min(), 1e30f, 997)) {
-        const double want = std::log2(double(x)), got = log2Positive<Scalar>(x);
+        const double want = std::log2(double(x)), got = p.log2Positive(x);
         const double err = std::abs(got - want) - 0x1p-23 * std::abs(want);
         ASSERT_LE(err, 2e-7) << "x = " << x;
         worst = std::max(worst, err);
     }
-    std::printf("log2: worst error %.3g (bound 2e-7 + 2^-23 |log2 x|)\n", worst);
+    std::printf("%s log2: worst error %.3g (bound 2e-7 + 2^-23 |log2 x|)\n", p.name, worst);
 }
 
-TEST(KernelMath, Exp2WithinItsBound) {
+TEST_P(KernelMathAtIsa, Exp2WithinItsBound) {
+    const mathprobe::Probe& p = GetParam();
     // The series' 1e-8 relative, plus the rounding of its terms and of the product.
     double worst = 0;
     for (int i = 0; i <= 1 << 20; ++i) {
         const float y = -126.f * float(i) / float(1 << 20);
-        const double want = std::exp2(double(y)), got = exp2NonPositive<Scalar>(y);
+        const double want = std::exp2(double(y)), got = p.exp2NonPositive(y);
         ASSERT_LE(std::abs(got - want), 2e-7 * want) << "y = " << y;
         worst = std::max(worst, std::abs(got - want) / want);
     }
-    std::printf("exp2: worst relative error %.3g (bound 2e-7)\n", worst);
+    std::printf("%s exp2: worst relative error %.3g (bound 2e-7)\n", p.name, worst);
 }
 
-TEST(KernelMath, PowWithinItsBound) {
+TEST_P(KernelMathAtIsa, PowWithinItsBound) {
+    const mathprobe::Probe& p = GetParam();
     // x^s = 2^(s log2 x): exp2's 2e-7 relative (3e-7 allowed), plus ln2 times the absolute error of
     // y = s log2 x (s times log2's, and y's own rounding to float): 3e-7 + ln2 (2e-7 s + 2^-22
     // |y|). Results below FLT_MIN clamp to it.
@@ -66,7 +81,7 @@ TEST(KernelMath, PowWithinItsBound) {
         double worst = 0;
         for (const float x : sweep(1e-30f, 1.f, 4099)) {
             const double want = std::pow(double(x), double(s));
-            const double got = powNonNegative<Scalar>(x, s, 0.f);
+            const double got = p.powNonNegative(x, s, 0.f);
             if (want < double(std::numeric_limits<float>::min())) {
                 ASSERT_LE(got, double(std::numeric_limits<float>::min()) * (1 + 1e-6));
                 continue;
@@ -76,33 +91,34 @@ TEST(KernelMath, PowWithinItsBound) {
             ASSERT_LE(std::abs(got - want), bound * want) << "x = " << x << ", s = " << s;
             worst = std::max(worst, std::abs(got - want) / want / bound);
         }
-        std::printf("pow s=%g: worst error %.2f of the bound\n", double(s), worst);
-        EXPECT_EQ(powNonNegative<Scalar>(0.f, s, 0.f), 0.f);
+        std::printf("%s pow s=%g: worst error %.2f of the bound\n", p.name, double(s), worst);
+        EXPECT_EQ(p.powNonNegative(0.f, s, 0.f), 0.f);
     }
-    EXPECT_EQ(powNonNegative<Scalar>(0.f, 0.f, 1.f), 1.f); // 0^0 = 1, as std::pow
-    EXPECT_EQ(powNonNegative<Scalar>(1.f, 12.f, 0.f), 1.f);
+    EXPECT_EQ(p.powNonNegative(0.f, 0.f, 1.f), 1.f); // 0^0 = 1, as std::pow
+    EXPECT_EQ(p.powNonNegative(1.f, 12.f, 0.f), 1.f);
 }
 
 // x^n by repeated squaring, for the whole exponents ShadeParams::integerPower takes: relative
 // error below (n - 1) 2^-24 and never above 1, from the specular cut 2^(-25/n) up to 1.
-TEST(KernelMath, IntegerPowerWithinItsBound) {
+TEST_P(KernelMathAtIsa, IntegerPowerWithinItsBound) {
+    const mathprobe::Probe& p = GetParam();
     for (const uint32_t n : {1u, 2u, 3u, 5u, 12u, 64u, 127u, 128u, 1000u, 65535u, 65536u}) {
         const float cut = float(std::exp2(-25.0 / double(n)));
         const double bound = double(n - 1) * 0x1p-24 * (1 + double(n) * 0x1p-24);
         double worst = 0;
         for (const float x : sweep(cut, 1.f, n > 1000 ? 7 : 257)) {
             const double want = std::pow(double(x), double(n));
-            const float got = powInteger<Scalar>(x, n);
+            const float got = p.powInteger(x, n);
             ASSERT_LE(got, 1.f) << "x = " << x << ", n = " << n;
             ASSERT_LE(std::abs(double(got) - want), bound * want) << "x = " << x << ", n = " << n;
             if (n > 1) worst = std::max(worst, std::abs(double(got) - want) / want / bound);
         }
-        EXPECT_EQ(powInteger<Scalar>(1.f, n), 1.f);
-        EXPECT_EQ(powInteger<Scalar>(0.3f, 0), 1.f);
+        EXPECT_EQ(p.powInteger(1.f, n), 1.f);
+        EXPECT_EQ(p.powInteger(0.3f, 0), 1.f);
         if (n == 1) {
-            EXPECT_EQ(powInteger<Scalar>(0.3f, n), 0.3f);
+            EXPECT_EQ(p.powInteger(0.3f, n), 0.3f);
         }
-        std::printf("x^%u: worst error %.2f of the bound\n", n, worst);
+        std::printf("%s x^%u: worst error %.2f of the bound\n", p.name, n, worst);
     }
 }
 
@@ -138,14 +154,18 @@ TEST(KernelMath, ShadeParamsDerivedOnce) {
 // The lighting drops x^s below 2^-25 (ShadeParams::specularCut) and nothing larger. One light
 // straight ahead, N = (0,0,1) as given (lightPhong does not normalize), orthographic: N.L = L.z
 // and R.V = R.z = L.z exactly, so the red output is min(kS I x^s, 1) with x = L.z.
-TEST(KernelMath, SpecularDropsOnlyNegligibleTerms) {
+TEST_P(KernelMathAtIsa, SpecularDropsOnlyNegligibleTerms) {
+    const mathprobe::Probe& p = GetParam();
     for (const float s : {0.f, 1.f, 2.5f, 3.f, 12.f, 12.5f, 128.f}) {
         int dropped = 0;
         for (const float x : sweep(1e-6f, 1.f, 8191)) {
             const LightK light{0, std::sqrt(1 - x * x), x, 0, 0, 0, 1, 1, 1};
             const ShadeParams sp(&light, 1, 0.f, s);
             float r = 1, g = 1, b = 1;
-            lightPhong<Scalar, false>(sp, 0.f, 0.f, 1.f, 0.f, 0.f, 1.f, r, g, b);
+            const float n[3] = {0, 0, 1}, v[3] = {0, 0, 1};
+            float rgb[3] = {r, g, b};
+            p.lightPhong(sp, false, n, v, rgb);
+            r = rgb[0];
             const double want = std::pow(double(x), double(s));
             const double y = std::abs(double(s) * std::log2(double(x)));
             const double bound = 3e-7 + 0.6931472 * (2e-7 * s + 0x1p-22 * y);
@@ -169,7 +189,8 @@ TEST(KernelMath, SpecularDropsOnlyNegligibleTerms) {
 // normalize3, as the fragment stage does, under flush-to-zero as it runs (normals near 1e-19
 // lose their squared components and come out longer than 1); one light, kA = 0, so the red
 // output is the one term.
-TEST(KernelMath, UnclampedTermsStayBelowOne) {
+TEST_P(KernelMathAtIsa, UnclampedTermsStayBelowOne) {
+    const mathprobe::Probe& p = GetParam();
     ::gz::simd::FlushDenormals ftz;
     std::mt19937 rng(11);
     std::uniform_real_distribution<float> u(-1.f, 1.f), jitter(-1e-4f, 1e-4f);
@@ -178,18 +199,18 @@ TEST(KernelMath, UnclampedTermsStayBelowOne) {
     float largest[2] = {0, 0};
     for (int i = 0; i < 200000; ++i) {
         float lx = u(rng), ly = u(rng), lz = u(rng);
-        normalize3<Scalar>(lx, ly, lz);
+        p.normalize3(lx, ly, lz);
         if (!(lz * lz + ly * ly + lx * lx > 0.5f)) continue;
         // N along L, scaled by 10^e and jittered: normalize3 sees every magnitude.
         const float scale = std::pow(10.f, exponent(rng));
         float nx = (lx + jitter(rng)) * scale, ny = (ly + jitter(rng)) * scale,
               nz = (lz + jitter(rng)) * scale;
-        normalize3<Scalar>(nx, ny, nz);
+        p.normalize3(nx, ny, nz);
         // V = R = 2(N.L)N - L, jittered and normalized.
         const float ndl = nz * lz + (ny * ly + nx * lx);
         float vx = 2 * ndl * nx - lx + jitter(rng), vy = 2 * ndl * ny - ly + jitter(rng),
               vz = 2 * ndl * nz - lz + jitter(rng);
-        normalize3<Scalar>(vx, vy, vz);
+        p.normalize3(vx, vy, vz);
         for (const float s : {0.f, 1.f, 3.f, 128.f}) {
             for (int term = 0; term < 2; ++term) {
                 const LightK light{lx, ly, lz, term == 0 ? k : 0.f, 0, 0, term == 1 ? k : 0.f,
@@ -197,7 +218,10 @@ TEST(KernelMath, UnclampedTermsStayBelowOne) {
                 const ShadeParams sp(&light, 1, 0.f, s);
                 ASSERT_EQ(sp.termClamp, TermClamp::None);
                 float r = 1, g = 1, b = 1;
-                lightPhong<Scalar, true>(sp, nx, ny, nz, vx, vy, vz, r, g, b);
+                const float n[3] = {nx, ny, nz}, v[3] = {vx, vy, vz};
+                float rgb[3] = {r, g, b};
+                p.lightPhong(sp, true, n, v, rgb);
+                r = rgb[0];
                 ASSERT_LT(r, 1.f) << "term " << term << ", s = " << s << ", N = (" << nx << ", "
                                   << ny << ", " << nz << ")";
                 largest[term] = std::max(largest[term], r);
@@ -207,8 +231,37 @@ TEST(KernelMath, UnclampedTermsStayBelowOne) {
     // The sweep reached the terms' largest values, so the test above was a test.
     EXPECT_GT(largest[0], k * (1 - 1e-6f));
     EXPECT_GT(largest[1], k * (1 - 1e-6f));
-    std::printf("largest diffuse term %.9g, specular %.9g (k = %.9g)\n", largest[0], largest[1], k);
+    std::printf("%s largest diffuse term %.9g, specular %.9g (k = %.9g)\n", p.name, largest[0],
+                largest[1], k);
 }
+
+// 1/a and 1/sqrt(a) from the hardware's estimate (12-bit under SSE and AVX2, 14-bit under
+// AVX-512) and one Newton step: relative error below 2^-22, over every binade of normal floats.
+TEST_P(KernelMathAtIsa, ReciprocalsWithinTheirBound) {
+    const mathprobe::Probe& p = GetParam();
+    double worst[2] = {0, 0};
+    for (const float a : sweep(std::numeric_limits<float>::min() * 4, 1e37f, 1021)) {
+        const double r = std::abs(double(p.reciprocal(a)) * double(a) - 1);
+        const double q = std::abs(double(p.reciprocalSqrt(a)) * std::sqrt(double(a)) - 1);
+        ASSERT_LT(r, 0x1p-22) << "1/" << a;
+        ASSERT_LT(q, 0x1p-22) << "1/sqrt(" << a << ")";
+        worst[0] = std::max(worst[0], r), worst[1] = std::max(worst[1], q);
+    }
+    std::printf("%s reciprocal: worst %.3g, reciprocal sqrt: worst %.3g (bound 2^-22 = %.3g)\n",
+                p.name, worst[0], worst[1], 0x1p-22);
+}
+
+std::vector<mathprobe::Probe> probesThisCpuRuns() {
+    std::vector<mathprobe::Probe> v{mathprobe::baselineProbe()};
+    if (isaSupported(Isa::Avx2)) v.push_back(mathprobe::avx2Probe());
+    if (isaSupported(Isa::Avx512)) v.push_back(mathprobe::avx512Probe());
+    return v;
+}
+
+INSTANTIATE_TEST_SUITE_P(EveryIsa, KernelMathAtIsa, testing::ValuesIn(probesThisCpuRuns()),
+                         [](const testing::TestParamInfo<mathprobe::Probe>& info) {
+                             return std::string(info.param.name);
+                         });
 
 // The lane permutations the fragment queue packs and unpacks with (simd/lanes.h): for every mask
 // of 8 lanes, compress lists the set lanes in ascending order and expand is its inverse.
