@@ -666,10 +666,8 @@ Rendered render(const gz::Mesh& m, const Camera& cam) {
     d.lights = {{{-0.4f, -1.f, -0.6f}, {1.f, 0.9f, 0.8f}},
                 {{1.f, 0.2f, -0.3f}, {0.3f, 0.4f, 0.6f}}};
     d.kA = 0.2f, d.kD = 0.6f, d.kS = 0.4f, d.s = 12.f;
-    d.transforms = [cam](gz::Gz& gz) {
-        gz.lookAt(cam.eye, cam.center, {0, 1, 0});
-        gz.perspective(cam.fovy, float(kW) / kH, cam.n, cam.f);
-    };
+    d.transforms = {gztest::lookAt(cam.eye, cam.center, {0, 1, 0}),
+                    gztest::perspective(cam.fovy, float(kW) / kH, cam.n, cam.f)};
     s.draws.push_back(std::move(d));
     Rendered r;
     r.image = gztest::renderGz(s, gz::Options{}, &r.depth);

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstddef>
 #include <set>
@@ -691,6 +692,57 @@ TEST(ReferenceShade, AmbientOnlyCases) {
     expectRGB(gzref::shade({0, 0, 0}, {0, 0, 1}, {1, 0.5, 0.25}, {Light{{0, 0, 1}, {1, 1, 1}}}, m),
               {0.5, 0.25, 0.125});
     expectRGB(gzref::shade({0, 0, 1}, {0, 0, 1}, {1, 0.5, 0.25}, {}, m), {0.5, 0.25, 0.125});
+}
+
+} // namespace
+
+namespace {
+
+// The reference's own transforms against hand values (written row by row).
+void expectRows(const gzref::Mat4& m, const std::array<std::array<double, 4>, 4>& rows,
+                double tol = 1e-12) {
+    for (int r = 0; r < 4; ++r)
+        for (int c = 0; c < 4; ++c)
+            EXPECT_NEAR(m[c * 4 + r], rows[r][c], tol) << "row " << r << ", column " << c;
+}
+
+TEST(ReferenceTransforms, AgainstHandValues) {
+    // Eye (0,0,5) at the origin, up y: a translation by (0, 0, -5).
+    expectRows(gzref::lookAt({0, 0, 5}, {0, 0, 0}, {0, 1, 0}),
+               {{{1, 0, 0, 0}, {0, 1, 0, 0}, {0, 0, 1, -5}, {0, 0, 0, 1}}});
+    // Eye (10,10,10): s = (1,0,-1)/sqrt2, u = (-1,2,-1)/sqrt6, -f = (1,1,1)/sqrt3, the origin at
+    // depth 10 sqrt3.
+    const double r2 = std::sqrt(2.0), r3 = std::sqrt(3.0), r6 = std::sqrt(6.0);
+    expectRows(gzref::lookAt({10, 10, 10}, {0, 0, 0}, {0, 1, 0}),
+               {{{1 / r2, 0, -1 / r2, 0},
+                 {-1 / r6, 2 / r6, -1 / r6, 0},
+                 {1 / r3, 1 / r3, 1 / r3, -10 * r3},
+                 {0, 0, 0, 1}}});
+    // Looking along +x with up z: world x -> eye -z, z -> y, y -> -x.
+    expectRows(gzref::lookAt({0, 0, 0}, {1, 0, 0}, {0, 0, 1}),
+               {{{0, -1, 0, 0}, {0, 0, 1, 0}, {-1, 0, 0, 0}, {0, 0, 0, 1}}});
+    // glOrtho(-2, 6, -1, 3, 0.5, 10.5).
+    expectRows(gzref::orthographic(-2, 6, -1, 3, 0.5, 10.5),
+               {{{0.25, 0, 0, -0.5}, {0, 0.5, 0, -0.5}, {0, 0, -0.2, -1.1}, {0, 0, 0, 1}}});
+    // gluPerspective(60, 1.5, 1, 101): c = sqrt3; and (90, 1, 2, 6): c = 1.
+    expectRows(gzref::perspective(60, 1.5, 1, 101),
+               {{{r3 / 1.5, 0, 0, 0}, {0, r3, 0, 0}, {0, 0, -1.02, -2.02}, {0, 0, -1, 0}}});
+    expectRows(gzref::perspective(90, 1, 2, 6),
+               {{{1, 0, 0, 0}, {0, 1, 0, 0}, {0, 0, -2, -6}, {0, 0, -1, 0}}});
+    // rotate(90, z) (any length): x -> y, y -> -x; rotate(90, x): y -> z; rotate(120, (1,1,1))
+    // permutes x -> y -> z -> x; rotate(-90, z): x -> -y.
+    for (const double len : {1.0, 5.0})
+        expectRows(gzref::rotate(90, {0, 0, len}),
+                   {{{0, -1, 0, 0}, {1, 0, 0, 0}, {0, 0, 1, 0}, {0, 0, 0, 1}}}, 1e-15);
+    expectRows(gzref::rotate(90, {1, 0, 0}),
+               {{{1, 0, 0, 0}, {0, 0, -1, 0}, {0, 1, 0, 0}, {0, 0, 0, 1}}}, 1e-15);
+    expectRows(gzref::rotate(120, {1, 1, 1}),
+               {{{0, 0, 1, 0}, {1, 0, 0, 0}, {0, 1, 0, 0}, {0, 0, 0, 1}}}, 1e-12);
+    expectRows(gzref::rotate(-90, {0, 0, 1}),
+               {{{0, 1, 0, 0}, {-1, 0, 0, 0}, {0, 0, 1, 0}, {0, 0, 0, 1}}}, 1e-15);
+    // translate then scale: T S, (1,1,1) -> (3,5,7).
+    expectRows(gzref::multiply(gzref::translate({1, 2, 3}), gzref::scale({2, 3, 4})),
+               {{{2, 0, 0, 1}, {0, 3, 0, 2}, {0, 0, 4, 3}, {0, 0, 0, 1}}}, 0);
 }
 
 } // namespace

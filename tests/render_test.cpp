@@ -113,17 +113,11 @@ SceneSpec randomScene(uint32_t seed, bool perspective, bool lighting, bool phong
     d.kA = 0.2f, d.kD = 0.5f, d.kS = 0.7f, d.s = 20;
     // The eye sits inside the cloud of triangles under perspective: many cross the near plane.
     if (perspective)
-        d.transforms = [](gz::Gz& gz) {
-            gz.lookAt({0.5f, 0.3f, 2.f}, {0, 0, 0}, {0, 1, 0});
-            gz.perspective(70, 157.f / 83.f, 0.5f, 6);
-            gz.rotate(20, {0, 1, 1});
-        };
+        d.transforms = {lookAt({0.5f, 0.3f, 2.f}, {0, 0, 0}, {0, 1, 0}),
+                        gztest::perspective(70, 157.f / 83.f, 0.5f, 6), rotate(20, {0, 1, 1})};
     else
-        d.transforms = [](gz::Gz& gz) {
-            gz.lookAt({1, 2, 5}, {0, 0, 0}, {0, 1, 0});
-            gz.orthographic(-3.5f, 3.5f, -2, 2, 1, 9);
-            gz.scale({1, 0.7f, 1.3f});
-        };
+        d.transforms = {lookAt({1, 2, 5}, {0, 0, 0}, {0, 1, 0}),
+                        orthographic(-3.5f, 3.5f, -2, 2, 1, 9), scale({1, 0.7f, 1.3f})};
     s.draws.push_back(std::move(d));
     return s;
 }
@@ -242,7 +236,7 @@ TEST(Draws, ImmediateModeEqualsDrawMesh) {
     gz.clearColor(scene.clearColor);
     gz.clear();
     const DrawSpec& d = scene.draws[0];
-    d.transforms(gz);
+    for (const Transform& t : d.transforms) apply(gz, t);
     for (const LightSpec& l : d.lights) gz.addLight(l.direction, l.color);
     gz.material(d.kA, d.kD, d.kS, d.s);
     gz.shadeModel(gz::GZ_PHONG);
@@ -312,10 +306,8 @@ TEST(Deferred, HiddenFragmentsAreNotLit) {
         SceneSpec covering = phong;
         DrawSpec cover = phong.draws[0];
         cover.lighting = false, cover.depthTest = false;
-        cover.transforms = [](gz::Gz& gz) { // NDC: the identity view and projection
-            gz.lookAt({0, 0, 0}, {0, 0, -1}, {0, 1, 0});
-            gz.orthographic(-1, 1, -1, 1, -1, 1);
-        };
+        cover.transforms = {lookAt({0, 0, 0}, {0, 0, -1}, {0, 1, 0}), // NDC: identity view
+                            orthographic(-1, 1, -1, 1, -1, 1)};       // and projection
         cover.perspective = false;
         cover.mesh = gz::Mesh{};
         const float xs[6] = {-1, 1, 1, -1, 1, -1}, ys[6] = {-1, -1, 1, -1, 1, 1};
@@ -344,11 +336,9 @@ TEST(Draws, ManyDrawsPastThePendingLimitKeepSubmissionOrder) {
     for (const bool oneDraw : {true, false}) {
         SceneSpec s = randomScene(7, false, false, false, false);
         DrawSpec d = s.draws[0];
-        d.transforms = [](gz::Gz& gz) { // small triangles, so the reference keeps up
-            gz.lookAt({1, 2, 5}, {0, 0, 0}, {0, 1, 0});
-            gz.orthographic(-3.5f, 3.5f, -2, 2, 1, 9);
-            gz.scale({0.15f, 0.105f, 0.195f});
-        };
+        d.transforms = {lookAt({1, 2, 5}, {0, 0, 0}, {0, 1, 0}), // small triangles, so the
+                        orthographic(-3.5f, 3.5f, -2, 2, 1, 9),  // reference keeps up
+                        scale({0.15f, 0.105f, 0.195f})};
         s.draws.clear();
         size_t triangles = 0;
         for (int i = 0; i < (oneDraw ? 1 : 4); ++i) {

@@ -20,11 +20,51 @@ struct LightSpec {
     glm::vec3 direction, color;
 };
 
+// One transform call of the facade, as data: the engine gets the call, the reference builds
+// its own matrix from the same numbers (reference.h's textbook formulas).
+struct Transform {
+    enum Op { LookAt, Orthographic, Perspective, Translate, Rotate, Scale } op;
+    std::vector<float> a;
+};
+inline Transform lookAt(glm::vec3 eye, glm::vec3 center, glm::vec3 up) {
+    return {Transform::LookAt,
+            {eye.x, eye.y, eye.z, center.x, center.y, center.z, up.x, up.y, up.z}};
+}
+inline Transform orthographic(float l, float r, float b, float t, float n, float f) {
+    return {Transform::Orthographic, {l, r, b, t, n, f}};
+}
+inline Transform perspective(float fovy, float aspect, float n, float f) {
+    return {Transform::Perspective, {fovy, aspect, n, f}};
+}
+inline Transform translate(glm::vec3 t) { return {Transform::Translate, {t.x, t.y, t.z}}; }
+inline Transform rotate(float degrees, glm::vec3 axis) {
+    return {Transform::Rotate, {degrees, axis.x, axis.y, axis.z}};
+}
+inline Transform scale(glm::vec3 s) { return {Transform::Scale, {s.x, s.y, s.z}}; }
+
+inline void apply(gz::Gz& gz, const Transform& t) {
+    const std::vector<float>& a = t.a;
+    switch (t.op) {
+    case Transform::LookAt:
+        return gz.lookAt({a[0], a[1], a[2]}, {a[3], a[4], a[5]}, {a[6], a[7], a[8]});
+    case Transform::Orthographic:
+        return gz.orthographic(a[0], a[1], a[2], a[3], a[4], a[5]);
+    case Transform::Perspective:
+        return gz.perspective(a[0], a[1], a[2], a[3]);
+    case Transform::Translate:
+        return gz.translate({a[0], a[1], a[2]});
+    case Transform::Rotate:
+        return gz.rotate(a[0], {a[1], a[2], a[3]});
+    case Transform::Scale:
+        return gz.scale({a[0], a[1], a[2]});
+    }
+}
+
 // One draw: the mesh, the transform calls (applied to a Gz after the projection), and state.
 struct DrawSpec {
     gz::Mesh mesh;
-    std::function<void(gz::Gz&)> transforms; // lookAt, projection, model calls
-    bool perspective = false;                // must match the projection the calls set
+    std::vector<Transform> transforms; // lookAt, projection, model calls, in order
+    bool perspective = false;          // must match the projection the calls set
     bool lighting = true, phong = false, depthTest = true;
     std::vector<LightSpec> lights;
     float kA = 0.1f, kD = 0.3f, kS = 0.6f, s = 3.f;
@@ -51,7 +91,7 @@ inline void drawScene(gz::Gz& gz, const SceneSpec& s) {
     gz.clearDepth(s.clearDepth);
     gz.clear();
     for (const DrawSpec& d : s.draws) {
-        d.transforms(gz);
+        for (const Transform& t : d.transforms) apply(gz, t);
         gz.clearLights();
         for (const LightSpec& l : d.lights) gz.addLight(l.direction, l.color);
         gz.material(d.kA, d.kD, d.kS, d.s);
@@ -74,7 +114,43 @@ inline gz::Image renderGz(const SceneSpec& s, const gz::Options& o,
     return gz.toImage();
 }
 
-// Renders with the reference; matrices come from the same facade calls.
+// The reference's view, projection and model matrices for the calls: its own double-precision
+// formulas (reference.h), from the calls' float arguments; lookAt resets the model matrix, as
+// the facade's does, and the model calls post-multiply it.
+struct RefMatrices {
+    gzref::Mat4 view, projection, model;
+};
+inline RefMatrices refMatrices(const std::vector<Transform>& calls) {
+    const gzref::Mat4 identity = gzref::scale({1, 1, 1});
+    RefMatrices m{identity, identity, identity};
+    for (const Transform& t : calls) {
+        std::vector<double> a(t.a.begin(), t.a.end());
+        switch (t.op) {
+        case Transform::LookAt:
+            m.view = gzref::lookAt({a[0], a[1], a[2]}, {a[3], a[4], a[5]}, {a[6], a[7], a[8]});
+            m.model = identity;
+            break;
+        case Transform::Orthographic:
+            m.projection = gzref::orthographic(a[0], a[1], a[2], a[3], a[4], a[5]);
+            break;
+        case Transform::Perspective:
+            m.projection = gzref::perspective(a[0], a[1], a[2], a[3]);
+            break;
+        case Transform::Translate:
+            m.model = gzref::multiply(m.model, gzref::translate({a[0], a[1], a[2]}));
+            break;
+        case Transform::Rotate:
+            m.model = gzref::multiply(m.model, gzref::rotate(a[0], {a[1], a[2], a[3]}));
+            break;
+        case Transform::Scale:
+            m.model = gzref::multiply(m.model, gzref::scale({a[0], a[1], a[2]}));
+            break;
+        }
+    }
+    return m;
+}
+
+// Renders with the reference; its matrices are its own (refMatrices), not the engine's.
 inline gzref::Image renderReference(const SceneSpec& s) {
     gzref::Frame f;
     f.width = s.width;
@@ -82,12 +158,11 @@ inline gzref::Image renderReference(const SceneSpec& s) {
     f.clearColor = {s.clearColor.r, s.clearColor.g, s.clearColor.b, s.clearColor.a};
     f.clearDepth = s.clearDepth;
     for (const DrawSpec& d : s.draws) {
-        gz::Gz matrices;
-        d.transforms(matrices);
+        const RefMatrices matrices = refMatrices(d.transforms);
         gzref::Draw r;
-        r.model = toRef(matrices.modelMatrix());
-        r.view = toRef(matrices.viewMatrix());
-        r.proj = toRef(matrices.projectionMatrix());
+        r.model = matrices.model;
+        r.view = matrices.view;
+        r.proj = matrices.projection;
         r.perspective = d.perspective;
         r.lighting = d.lighting;
         r.phong = d.phong;
@@ -160,18 +235,11 @@ inline SceneSpec seedScene(const gz::Mesh& teapot, bool phong, int image) {
     d.kA = 0.1f, d.kD = 0.3f, d.kS = 0.6f, d.s = 3;
     d.perspective = image == 2;
     if (image == 1)
-        d.transforms = [](gz::Gz& gz) {
-            gz.lookAt({10, 10, 10}, {0, 0, 0}, {0, 1, 0});
-            gz.orthographic(-2.4f, 2.4f, -1.8f, 1.8f, 1, 30);
-            gz.translate({0, -1, 0});
-        };
+        d.transforms = {lookAt({10, 10, 10}, {0, 0, 0}, {0, 1, 0}),
+                        orthographic(-2.4f, 2.4f, -1.8f, 1.8f, 1, 30), translate({0, -1, 0})};
     else
-        d.transforms = [](gz::Gz& gz) {
-            gz.lookAt({3, 3, 3}, {0, 0, 0}, {0, 1, 0});
-            gz.perspective(50, 1.3333f, 1, 10);
-            gz.rotate(45, {1, 0, 0});
-            gz.translate({0, -1, 0});
-        };
+        d.transforms = {lookAt({3, 3, 3}, {0, 0, 0}, {0, 1, 0}), perspective(50, 1.3333f, 1, 10),
+                        rotate(45, {1, 0, 0}), translate({0, -1, 0})};
     s.draws.push_back(std::move(d));
     return s;
 }

@@ -418,6 +418,98 @@ std::array<double, 3> shade(std::array<double, 3> n, std::array<double, 3> v,
     return color;
 }
 
+namespace {
+Mat4 identity() {
+    Mat4 m{};
+    m[0] = m[5] = m[10] = m[15] = 1.0;
+    return m;
+}
+Vec3 cross(const Vec3& a, const Vec3& b) {
+    return {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
+}
+// Element (row r, column c).
+double& at(Mat4& m, int r, int c) { return m[c * 4 + r]; }
+constexpr double kPi = 3.14159265358979323846;
+} // namespace
+
+// gluLookAt: f = normalize(center - eye), s = normalize(f x up), u = s x f; the rows are s, u
+// and -f, the last column -(s.eye), -(u.eye), f.eye.
+Mat4 lookAt(const std::array<double, 3>& eye, const std::array<double, 3>& center,
+            const std::array<double, 3>& up) {
+    const Vec3 f = normalize(sub(center, eye));
+    const Vec3 s = normalize(cross(f, up));
+    const Vec3 u = cross(s, f);
+    Mat4 m = identity();
+    for (int c = 0; c < 3; ++c) {
+        at(m, 0, c) = s[c];
+        at(m, 1, c) = u[c];
+        at(m, 2, c) = -f[c];
+    }
+    at(m, 0, 3) = -dot(s, eye);
+    at(m, 1, 3) = -dot(u, eye);
+    at(m, 2, 3) = dot(f, eye);
+    return m;
+}
+
+// glOrtho: diagonal 2/(r-l), 2/(t-b), -2/(f-n); last column -(r+l)/(r-l), -(t+b)/(t-b),
+// -(f+n)/(f-n).
+Mat4 orthographic(double l, double r, double b, double t, double n, double f) {
+    Mat4 m = identity();
+    at(m, 0, 0) = 2.0 / (r - l);
+    at(m, 1, 1) = 2.0 / (t - b);
+    at(m, 2, 2) = -2.0 / (f - n);
+    at(m, 0, 3) = -(r + l) / (r - l);
+    at(m, 1, 3) = -(t + b) / (t - b);
+    at(m, 2, 3) = -(f + n) / (f - n);
+    return m;
+}
+
+// gluPerspective: c = cot(fovy/2); c/aspect, c, (f+n)/(n-f), 2fn/(n-f), and -1 at row 3,
+// column 2.
+Mat4 perspective(double fovyDegrees, double aspect, double n, double f) {
+    const double c = 1.0 / std::tan(fovyDegrees * kPi / 360.0);
+    Mat4 m{};
+    at(m, 0, 0) = c / aspect;
+    at(m, 1, 1) = c;
+    at(m, 2, 2) = (f + n) / (n - f);
+    at(m, 2, 3) = 2.0 * f * n / (n - f);
+    at(m, 3, 2) = -1.0;
+    return m;
+}
+
+// glRotate (Rodrigues' formula): about the unit axis (x, y, z), counterclockwise seen from its tip,
+// R = c I + (1 - c) a a^T + s [a]x.
+Mat4 rotate(double degrees, const std::array<double, 3>& axis) {
+    const Vec3 a = normalize(axis);
+    const double rad = degrees * kPi / 180.0, c = std::cos(rad), s = std::sin(rad);
+    const double x = a[0], y = a[1], z = a[2];
+    Mat4 m = identity();
+    at(m, 0, 0) = c + x * x * (1 - c);
+    at(m, 0, 1) = x * y * (1 - c) - z * s;
+    at(m, 0, 2) = x * z * (1 - c) + y * s;
+    at(m, 1, 0) = y * x * (1 - c) + z * s;
+    at(m, 1, 1) = c + y * y * (1 - c);
+    at(m, 1, 2) = y * z * (1 - c) - x * s;
+    at(m, 2, 0) = z * x * (1 - c) - y * s;
+    at(m, 2, 1) = z * y * (1 - c) + x * s;
+    at(m, 2, 2) = c + z * z * (1 - c);
+    return m;
+}
+
+Mat4 translate(const std::array<double, 3>& t) {
+    Mat4 m = identity();
+    for (int r = 0; r < 3; ++r) at(m, r, 3) = t[r];
+    return m;
+}
+
+Mat4 scale(const std::array<double, 3>& s) {
+    Mat4 m = identity();
+    for (int r = 0; r < 3; ++r) at(m, r, r) = s[r];
+    return m;
+}
+
+Mat4 multiply(const Mat4& a, const Mat4& b) { return mul(a, b); }
+
 Image render(const Frame& frame) {
     Image image;
     image.width = std::max(frame.width, 0);

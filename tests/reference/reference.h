@@ -69,6 +69,19 @@ struct Image {
 /// either side) and a depth difference far above float rounding of API depths in [-1, 1].
 constexpr double kCloseToEdge = 2.0 / 256, kCloseInDepth = 1e-5;
 
+/// The transforms, written out from their textbook definitions (OpenGL's), column-major:
+/// lookAt = gluLookAt, orthographic = glOrtho, perspective = gluPerspective (fovy in degrees),
+/// rotate = glRotate (degrees about an axis of any non-zero length), translate, scale; and the
+/// product a*b.
+Mat4 lookAt(const std::array<double, 3>& eye, const std::array<double, 3>& center,
+            const std::array<double, 3>& up);
+Mat4 orthographic(double l, double r, double b, double t, double n, double f);
+Mat4 perspective(double fovyDegrees, double aspect, double n, double f);
+Mat4 rotate(double degrees, const std::array<double, 3>& axis);
+Mat4 translate(const std::array<double, 3>& t);
+Mat4 scale(const std::array<double, 3>& s);
+Mat4 multiply(const Mat4& a, const Mat4& b);
+
 /// Renders the frame: clear, then every draw in order, every triangle in order.
 Image render(const Frame& frame);
 
