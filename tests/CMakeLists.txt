@@ -9,10 +9,14 @@ target_link_libraries(gz_reference PRIVATE gz_options)
 # Unit tests: the engine only (no OpenImageIO, no assimp), one binary.
 add_executable(gz_test
     embed_test.cpp
+    facade_test.cpp
     immediate_test.cpp
     points_test.cpp
     image_test.cpp
     kernel_test.cpp
+    math_probe_avx2.cpp
+    math_probe_avx512.cpp
+    math_probe_sse2.cpp
     math_test.cpp
     raster_test.cpp
     reference_test.cpp
@@ -24,6 +28,11 @@ target_include_directories(gz_test PRIVATE ${PROJECT_SOURCE_DIR} ${PROJECT_SOURC
 target_link_libraries(gz_test PRIVATE gz_engine gz_reference gz_options GTest::gtest GTest::gtest_main)
 target_compile_definitions(gz_test PRIVATE GZ_DATA_DIR="${PROJECT_SOURCE_DIR}/data"
     GZ_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
+# The math probes at the AVX2 and AVX-512 levels, built with those levels' flags (their code is
+# in per-ISA namespaces, as the kernels', and runs only where the CPU has the ISA).
+set_source_files_properties(math_probe_avx2.cpp PROPERTIES COMPILE_OPTIONS "-mavx2;-mfma")
+set_source_files_properties(math_probe_avx512.cpp PROPERTIES COMPILE_OPTIONS
+    "-mavx2;-mfma;-mavx512f;-Wno-uninitialized;-Wno-maybe-uninitialized")
 gtest_discover_tests(gz_test DISCOVERY_TIMEOUT 60)
 
 # The CLI as a user runs it (exit codes, stderr, files): its own binary, driving gzrender.
@@ -37,9 +46,10 @@ gtest_discover_tests(gz_cli_test DISCOVERY_TIMEOUT 60)
 
 # Mesh import through assimp and image files through OpenImageIO: Gz::io, its own binary (it
 # pays OpenImageIO's start-up once, and keeps it out of the unit tests).
-add_executable(gz_io_test mesh_io_test.cpp)
+add_executable(gz_io_test mesh_io_test.cpp readme_images_test.cpp)
 target_include_directories(gz_io_test PRIVATE ${PROJECT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/engine/src)
-target_link_libraries(gz_io_test PRIVATE gz_io gz_reference gz_options GTest::gtest GTest::gtest_main)
+target_link_libraries(gz_io_test PRIVATE gz_io gz_reference gz_options GTest::gtest GTest::gtest_main
+    PkgConfig::OpenImageIO)
 target_compile_definitions(gz_io_test PRIVATE GZ_DATA_DIR="${PROJECT_SOURCE_DIR}/data"
     GZ_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
     GZ_MISBEHAVE_PATH="$<TARGET_FILE:gz_import_misbehave>")

@@ -23,10 +23,8 @@ SceneSpec litScene(bool phong) {
     d.phong = phong;
     d.lights = {{{0.3f, -1, -0.4f}, {1, 0.8f, 0.6f}}, {{-1, 0.2f, -0.5f}, {0.3f, 0.5f, 1}}};
     d.kA = 0.2f, d.kD = 0.6f, d.kS = 0.5f, d.s = 8;
-    d.transforms = [](gz::Gz& gz) {
-        gz.lookAt({1, 2, 5}, {0, 0, 0}, {0, 1, 0});
-        gz.orthographic(-2.5f, 2.5f, -1.7f, 1.7f, 1, 9);
-    };
+    d.transforms = {lookAt({1, 2, 5}, {0, 0, 0}, {0, 1, 0}),
+                    orthographic(-2.5f, 2.5f, -1.7f, 1.7f, 1, 9)};
     s.draws.push_back(std::move(d));
     return s;
 }
@@ -38,7 +36,7 @@ void prepare(gz::Gz& gz, const SceneSpec& s) {
     gz.clearColor(s.clearColor);
     gz.clearDepth(s.clearDepth);
     gz.clear();
-    d.transforms(gz);
+    for (const Transform& t : d.transforms) apply(gz, t);
     for (const LightSpec& l : d.lights) gz.addLight(l.direction, l.color);
     gz.material(d.kA, d.kD, d.kS, d.s);
     gz.shadeModel(d.phong ? gz::GZ_PHONG : gz::GZ_GOURAUD);

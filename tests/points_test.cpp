@@ -203,15 +203,11 @@ SceneSpec pointScene(uint32_t seed, bool perspective, bool lighting, bool phong,
     d.lights = {{{0.3f, -1, 0.2f}, {1, 0.9f, 0.8f}}, {{-1, 0.5f, -0.5f}, {0.2f, 0.4f, 1}}};
     d.kA = 0.2f, d.kD = 0.5f, d.kS = 0.7f, d.s = 20;
     if (perspective)
-        d.transforms = [](gz::Gz& gz) {
-            gz.lookAt({0.5f, 0.3f, 3.f}, {0, 0, 0}, {0, 1, 0});
-            gz.perspective(70, 131.f / 77.f, 0.5f, 6);
-        };
+        d.transforms = {lookAt({0.5f, 0.3f, 3.f}, {0, 0, 0}, {0, 1, 0}),
+                        gztest::perspective(70, 131.f / 77.f, 0.5f, 6)};
     else
-        d.transforms = [](gz::Gz& gz) {
-            gz.lookAt({1, 2, 5}, {0, 0, 0}, {0, 1, 0});
-            gz.orthographic(-3.f, 3.f, -2, 2, 3, 7);
-        };
+        d.transforms = {lookAt({1, 2, 5}, {0, 0, 0}, {0, 1, 0}),
+                        orthographic(-3.f, 3.f, -2, 2, 3, 7)};
     s.draws.push_back(std::move(d));
     return s;
 }

@@ -4,6 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstddef>
 #include <set>
@@ -288,6 +290,42 @@ Draw fullFrame(double z, RGBA color, bool depthTest) {
 
 const RGBA kRed = {1, 0, 0, 1};
 const RGBA kGreen = {0, 1, 0, 1};
+
+// `close` marks the pixels a float renderer may decide otherwise, and only those: centers within
+// two snapping steps of an edge, depth tests between depths within 1e-5.
+TEST(Reference, CloseMarksOnlyPixelsDecidedWithoutMargin) {
+    const auto closeColumns = [](double edgeX) {
+        // A triangle whose left edge is the vertical x = edgeX, the other two far outside.
+        const Draw d =
+            makeDraw({atPixel(16, 4, edgeX, -8), atPixel(16, 4, edgeX, 12), atPixel(16, 4, 40, 2)});
+        const Image img = gzref::render(makeFrame(16, 4, {d}));
+        std::set<int> columns;
+        for (int py = 0; py < 4; ++py)
+            for (int px = 0; px < 16; ++px)
+                if (img.close[idx(img, px, py)]) columns.insert(px);
+        return columns;
+    };
+    EXPECT_EQ(closeColumns(4.5), std::set<int>{4});             // through the centers
+    EXPECT_EQ(closeColumns(4.5 + 2.0 / 256), std::set<int>{4}); // two steps right of them
+    EXPECT_EQ(closeColumns(4.5 - 2.0 / 256), std::set<int>{4}); // two steps left
+    EXPECT_TRUE(closeColumns(4.5 + 3.0 / 256).empty());
+    EXPECT_TRUE(closeColumns(4.25).empty());
+
+    const auto closePixels = [](double z1, double z2) {
+        const Image img = gzref::render(
+            makeFrame(4, 4, {fullFrame(z1, kRed, true), fullFrame(z2, kGreen, true)}));
+        return std::count(img.close.begin(), img.close.end(), 1);
+    };
+    EXPECT_EQ(closePixels(0.25, 0.25), 16);
+    EXPECT_EQ(closePixels(0.25, 0.25 - 0.9e-5), 16); // nearer by less than 1e-5: still close
+    EXPECT_EQ(closePixels(0.25, 0.25 + 0.9e-5), 16); // farther by less
+    EXPECT_EQ(closePixels(0.25, 0.25 - 2e-5), 0);
+    EXPECT_EQ(closePixels(0.25, 0.3), 0);
+    // Without the depth test nothing is compared.
+    const Image img = gzref::render(
+        makeFrame(4, 4, {fullFrame(0.25, kRed, false), fullFrame(0.25, kGreen, false)}));
+    EXPECT_EQ(std::count(img.close.begin(), img.close.end(), 1), 0);
+}
 
 TEST(Reference, DepthTestNearerWinsRegardlessOfOrder) {
     // Red at z = -0.5 (d = 0.5, nearer), green at z = 0.5 (d = -0.5).
@@ -654,6 +692,57 @@ TEST(ReferenceShade, AmbientOnlyCases) {
     expectRGB(gzref::shade({0, 0, 0}, {0, 0, 1}, {1, 0.5, 0.25}, {Light{{0, 0, 1}, {1, 1, 1}}}, m),
               {0.5, 0.25, 0.125});
     expectRGB(gzref::shade({0, 0, 1}, {0, 0, 1}, {1, 0.5, 0.25}, {}, m), {0.5, 0.25, 0.125});
+}
+
+} // namespace
+
+namespace {
+
+// The reference's own transforms against hand values (written row by row).
+void expectRows(const gzref::Mat4& m, const std::array<std::array<double, 4>, 4>& rows,
+                double tol = 1e-12) {
+    for (int r = 0; r < 4; ++r)
+        for (int c = 0; c < 4; ++c)
+            EXPECT_NEAR(m[c * 4 + r], rows[r][c], tol) << "row " << r << ", column " << c;
+}
+
+TEST(ReferenceTransforms, AgainstHandValues) {
+    // Eye (0,0,5) at the origin, up y: a translation by (0, 0, -5).
+    expectRows(gzref::lookAt({0, 0, 5}, {0, 0, 0}, {0, 1, 0}),
+               {{{1, 0, 0, 0}, {0, 1, 0, 0}, {0, 0, 1, -5}, {0, 0, 0, 1}}});
+    // Eye (10,10,10): s = (1,0,-1)/sqrt2, u = (-1,2,-1)/sqrt6, -f = (1,1,1)/sqrt3, the origin at
+    // depth 10 sqrt3.
+    const double r2 = std::sqrt(2.0), r3 = std::sqrt(3.0), r6 = std::sqrt(6.0);
+    expectRows(gzref::lookAt({10, 10, 10}, {0, 0, 0}, {0, 1, 0}),
+               {{{1 / r2, 0, -1 / r2, 0},
+                 {-1 / r6, 2 / r6, -1 / r6, 0},
+                 {1 / r3, 1 / r3, 1 / r3, -10 * r3},
+                 {0, 0, 0, 1}}});
+    // Looking along +x with up z: world x -> eye -z, z -> y, y -> -x.
+    expectRows(gzref::lookAt({0, 0, 0}, {1, 0, 0}, {0, 0, 1}),
+               {{{0, -1, 0, 0}, {0, 0, 1, 0}, {-1, 0, 0, 0}, {0, 0, 0, 1}}});
+    // glOrtho(-2, 6, -1, 3, 0.5, 10.5).
+    expectRows(gzref::orthographic(-2, 6, -1, 3, 0.5, 10.5),
+               {{{0.25, 0, 0, -0.5}, {0, 0.5, 0, -0.5}, {0, 0, -0.2, -1.1}, {0, 0, 0, 1}}});
+    // gluPerspective(60, 1.5, 1, 101): c = sqrt3; and (90, 1, 2, 6): c = 1.
+    expectRows(gzref::perspective(60, 1.5, 1, 101),
+               {{{r3 / 1.5, 0, 0, 0}, {0, r3, 0, 0}, {0, 0, -1.02, -2.02}, {0, 0, -1, 0}}});
+    expectRows(gzref::perspective(90, 1, 2, 6),
+               {{{1, 0, 0, 0}, {0, 1, 0, 0}, {0, 0, -2, -6}, {0, 0, -1, 0}}});
+    // rotate(90, z) (any length): x -> y, y -> -x; rotate(90, x): y -> z; rotate(120, (1,1,1))
+    // permutes x -> y -> z -> x; rotate(-90, z): x -> -y.
+    for (const double len : {1.0, 5.0})
+        expectRows(gzref::rotate(90, {0, 0, len}),
+                   {{{0, -1, 0, 0}, {1, 0, 0, 0}, {0, 0, 1, 0}, {0, 0, 0, 1}}}, 1e-15);
+    expectRows(gzref::rotate(90, {1, 0, 0}),
+               {{{1, 0, 0, 0}, {0, 0, -1, 0}, {0, 1, 0, 0}, {0, 0, 0, 1}}}, 1e-15);
+    expectRows(gzref::rotate(120, {1, 1, 1}),
+               {{{0, 0, 1, 0}, {1, 0, 0, 0}, {0, 1, 0, 0}, {0, 0, 0, 1}}}, 1e-12);
+    expectRows(gzref::rotate(-90, {0, 0, 1}),
+               {{{0, 1, 0, 0}, {-1, 0, 0, 0}, {0, 0, 1, 0}, {0, 0, 0, 1}}}, 1e-15);
+    // translate then scale: T S, (1,1,1) -> (3,5,7).
+    expectRows(gzref::multiply(gzref::translate({1, 2, 3}), gzref::scale({2, 3, 4})),
+               {{{2, 0, 0, 1}, {0, 3, 0, 2}, {0, 0, 4, 3}, {0, 0, 0, 1}}}, 0);
 }
 
 } // namespace

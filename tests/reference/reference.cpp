@@ -224,6 +224,7 @@ void writeFragment(const DrawState& state, Image& image, int px, int py, double 
 
     // Depth test: strictly nearer (larger d) wins; only then is depth written.
     if (draw.depthTest) {
+        if (std::fabs(depth - image.depth[index]) <= kCloseInDepth) image.close[index] = 1;
         if (!(depth > image.depth[index])) return;
         image.depth[index] = depth;
     }
@@ -292,21 +293,33 @@ void drawTriangle(const DrawState& state, Image& image, const ClipVertex& a, con
     const int y0 = clampToInt(std::ceil((double(minY) - 128.0) / 256.0), 0, image.height - 1);
     const int y1 = clampToInt(std::floor((double(maxY) - 128.0) / 256.0), 0, image.height - 1);
 
-    // 6. Visit every pixel center of the box.
-    for (int py = y0; py <= y1; ++py) {
-        for (int px = x0; px <= x1; ++px) {
+    // Edge lengths in grid units: E / length is the distance to the edge in grid units.
+    double edgeLength[3];
+    for (int k = 0; k < 3; ++k) {
+        const ScreenVertex& i = sv[(k + 1) % 3];
+        const ScreenVertex& j = sv[(k + 2) % 3];
+        edgeLength[k] = std::hypot(double(j.X - i.X), double(j.Y - i.Y));
+    }
+
+    // 6. Visit every pixel center of the box (and one pixel around it, for closeness).
+    for (int py = std::max(y0 - 1, 0); py <= std::min(y1 + 1, image.height - 1); ++py) {
+        for (int px = std::max(x0 - 1, 0); px <= std::min(x1 + 1, image.width - 1); ++px) {
             const std::int64_t sx = std::int64_t(px) * 256 + 128;
             const std::int64_t sy = std::int64_t(py) * 256 + 128;
 
             // Edge functions: e[k] for the edge opposite vertex k.
             EdgeInt e[3];
             bool covered = true;
+            double inside = 1e300; // the signed distance in pixels to the nearest edge
             for (int k = 0; k < 3; ++k) {
                 const ScreenVertex& i = sv[(k + 1) % 3];
                 const ScreenVertex& j = sv[(k + 2) % 3];
                 e[k] = edgeFunction(i.X, i.Y, j.X, j.Y, sx, sy);
                 covered = covered && insideEdge(e[k], topLeft[k]);
+                inside = std::min(inside, double(e[k]) / edgeLength[k] / 256.0);
             }
+            if (std::fabs(inside) <= kCloseToEdge)
+                image.close[static_cast<std::size_t>(py) * image.width + px] = 1;
             if (!covered) continue;
 
             // Screen-space barycentrics.
@@ -419,6 +432,98 @@ std::array<double, 3> shade(std::array<double, 3> n, std::array<double, 3> v,
     return color;
 }
 
+namespace {
+Mat4 identity() {
+    Mat4 m{};
+    m[0] = m[5] = m[10] = m[15] = 1.0;
+    return m;
+}
+Vec3 cross(const Vec3& a, const Vec3& b) {
+    return {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
+}
+// Element (row r, column c).
+double& at(Mat4& m, int r, int c) { return m[c * 4 + r]; }
+constexpr double kPi = 3.14159265358979323846;
+} // namespace
+
+// gluLookAt: f = normalize(center - eye), s = normalize(f x up), u = s x f; the rows are s, u
+// and -f, the last column -(s.eye), -(u.eye), f.eye.
+Mat4 lookAt(const std::array<double, 3>& eye, const std::array<double, 3>& center,
+            const std::array<double, 3>& up) {
+    const Vec3 f = normalize(sub(center, eye));
+    const Vec3 s = normalize(cross(f, up));
+    const Vec3 u = cross(s, f);
+    Mat4 m = identity();
+    for (int c = 0; c < 3; ++c) {
+        at(m, 0, c) = s[c];
+        at(m, 1, c) = u[c];
+        at(m, 2, c) = -f[c];
+    }
+    at(m, 0, 3) = -dot(s, eye);
+    at(m, 1, 3) = -dot(u, eye);
+    at(m, 2, 3) = dot(f, eye);
+    return m;
+}
+
+// glOrtho: diagonal 2/(r-l), 2/(t-b), -2/(f-n); last column -(r+l)/(r-l), -(t+b)/(t-b),
+// -(f+n)/(f-n).
+Mat4 orthographic(double l, double r, double b, double t, double n, double f) {
+    Mat4 m = identity();
+    at(m, 0, 0) = 2.0 / (r - l);
+    at(m, 1, 1) = 2.0 / (t - b);
+    at(m, 2, 2) = -2.0 / (f - n);
+    at(m, 0, 3) = -(r + l) / (r - l);
+    at(m, 1, 3) = -(t + b) / (t - b);
+    at(m, 2, 3) = -(f + n) / (f - n);
+    return m;
+}
+
+// gluPerspective: c = cot(fovy/2); c/aspect, c, (f+n)/(n-f), 2fn/(n-f), and -1 at row 3,
+// column 2.
+Mat4 perspective(double fovyDegrees, double aspect, double n, double f) {
+    const double c = 1.0 / std::tan(fovyDegrees * kPi / 360.0);
+    Mat4 m{};
+    at(m, 0, 0) = c / aspect;
+    at(m, 1, 1) = c;
+    at(m, 2, 2) = (f + n) / (n - f);
+    at(m, 2, 3) = 2.0 * f * n / (n - f);
+    at(m, 3, 2) = -1.0;
+    return m;
+}
+
+// glRotate (Rodrigues' formula): about the unit axis (x, y, z), counterclockwise seen from its tip,
+// R = c I + (1 - c) a a^T + s [a]x.
+Mat4 rotate(double degrees, const std::array<double, 3>& axis) {
+    const Vec3 a = normalize(axis);
+    const double rad = degrees * kPi / 180.0, c = std::cos(rad), s = std::sin(rad);
+    const double x = a[0], y = a[1], z = a[2];
+    Mat4 m = identity();
+    at(m, 0, 0) = c + x * x * (1 - c);
+    at(m, 0, 1) = x * y * (1 - c) - z * s;
+    at(m, 0, 2) = x * z * (1 - c) + y * s;
+    at(m, 1, 0) = y * x * (1 - c) + z * s;
+    at(m, 1, 1) = c + y * y * (1 - c);
+    at(m, 1, 2) = y * z * (1 - c) - x * s;
+    at(m, 2, 0) = z * x * (1 - c) - y * s;
+    at(m, 2, 1) = z * y * (1 - c) + x * s;
+    at(m, 2, 2) = c + z * z * (1 - c);
+    return m;
+}
+
+Mat4 translate(const std::array<double, 3>& t) {
+    Mat4 m = identity();
+    for (int r = 0; r < 3; ++r) at(m, r, 3) = t[r];
+    return m;
+}
+
+Mat4 scale(const std::array<double, 3>& s) {
+    Mat4 m = identity();
+    for (int r = 0; r < 3; ++r) at(m, r, r) = s[r];
+    return m;
+}
+
+Mat4 multiply(const Mat4& a, const Mat4& b) { return mul(a, b); }
+
 Image render(const Frame& frame) {
     Image image;
     image.width = std::max(frame.width, 0);
@@ -428,6 +533,7 @@ Image render(const Frame& frame) {
     // Clear.
     image.rgba.resize(pixels * 4);
     image.depth.assign(pixels, frame.clearDepth);
+    image.close.assign(pixels, 0);
     for (std::size_t i = 0; i < pixels; ++i)
         for (int k = 0; k < 4; ++k) image.rgba[i * 4 + k] = frame.clearColor[k];
     if (pixels == 0) return image;
