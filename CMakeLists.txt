@@ -115,7 +115,8 @@ find_package(assimp REQUIRED)
 # assimp reads mesh files in a process of its own, gz_import (engine/src/import_process.h): a
 # file that crashes or exhausts it then costs an error, not the caller's process. Both gz_io
 # (loadMesh, which starts it) and gz_import itself hold the protocol and the assimp reader.
-add_library(gz_assimp_import OBJECT engine/src/assimp_import.cpp engine/src/import_process.cpp)
+add_library(gz_assimp_import OBJECT engine/src/assimp_import.cpp engine/src/gltf_faces.cpp
+    engine/src/import_process.cpp)
 target_include_directories(gz_assimp_import PRIVATE ${PROJECT_SOURCE_DIR} engine/include engine/src)
 target_link_libraries(gz_assimp_import PRIVATE gz_options glm::glm assimp::assimp)
 

@@ -34,7 +34,7 @@ gtest_discover_tests(gz_cli_test DISCOVERY_TIMEOUT 60)
 
 # Mesh import through assimp and image files through OpenImageIO: Gz::io, its own binary (it
 # pays OpenImageIO's start-up once, and keeps it out of the unit tests).
-add_executable(gz_io_test mesh_io_test.cpp)
+add_executable(gz_io_test mesh_io_test.cpp import_warnings_test.cpp)
 target_include_directories(gz_io_test PRIVATE ${PROJECT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/engine/src)
 target_link_libraries(gz_io_test PRIVATE gz_io gz_reference gz_options GTest::gtest GTest::gtest_main)
 target_compile_definitions(gz_io_test PRIVATE GZ_DATA_DIR="${PROJECT_SOURCE_DIR}/data"

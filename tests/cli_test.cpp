@@ -365,8 +365,8 @@ TEST_F(CliModels, IndexedMeshWithMaterials) {
         "m.scene", kFrame + "draw " + (kModels / "OBJ/spider.obj").string() + "\nsave a.png\n");
     const Result r = run({s, "--stats"});
     ASSERT_EQ(r.code, 0) << r.err;
-    // kFrame's triangle and the spider's 1368 (its quads triangulated, 4 materials merged).
-    EXPECT_EQ(parseFlatJson(r.out.substr(0, r.out.find('\n')))["triangles"], "1369");
+    // kFrame's triangle and the spider's 1368 less its 56 degenerate ones (4 materials merged).
+    EXPECT_EQ(parseFlatJson(r.out.substr(0, r.out.find('\n')))["triangles"], "1313");
 }
 
 TEST_F(CliModels, PolygonsAreTriangulated) {
@@ -389,7 +389,8 @@ TEST_F(CliModels, BadModelsAreOneLineErrors) {
     };
     expectFails(kModels / "invalid/malformed.obj", ": cannot import");
     expectFails(kModels / "invalid/empty.ply", ": cannot import");
-    expectFails(kModels / "OBJ/testpoints.obj", ": cannot import"); // points only
+    expectFails(kModels / "OBJ/testline.obj",
+                ": expected triangles or points, found only 18 lines");
     // Extensions assimp does not know are read as the seed format.
     expectFails(kModels / "invalid/readme.txt", ":2: expected an integer triangle count");
 }

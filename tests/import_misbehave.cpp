@@ -40,8 +40,9 @@ void writeRaw(int fd, const void* data, size_t size) {
     if (::write(fd, data, size) != ssize_t(size)) std::_Exit(9);
 }
 
-// The first `n` bytes of the reply writeMesh would send (a reply header is 32 bytes: magic,
-// status, message length, then the vertex count at byte 16 and the index count at byte 24).
+// The first `n` bytes of the reply writeMesh would send (a reply header is
+// importer::kReplyHeaderBytes: magic, status, message length, then the vertex count at byte 16
+// and the index count at byte 24, ...).
 std::vector<unsigned char> replyStart(const gz::Mesh& mesh, size_t n) {
     int fds[2];
     if (::pipe(fds) != 0) std::_Exit(9);
@@ -96,7 +97,8 @@ int main(int argc, char** argv) {
         importer::writeMesh(reply, triangle(request));
         for (;;) std::this_thread::sleep_for(std::chrono::seconds(1));
     } else if (mode == "stall") { // a header, then nothing
-        const std::vector<unsigned char> head = replyStart(triangle(request), 32);
+        const std::vector<unsigned char> head =
+            replyStart(triangle(request), importer::kReplyHeaderBytes);
         writeRaw(reply, head.data(), head.size());
         for (;;) std::this_thread::sleep_for(std::chrono::seconds(1));
     } else if (mode == "alloc") { // touches memory until the limit ends it (or 4 GiB: exit 8)
@@ -134,9 +136,30 @@ int main(int argc, char** argv) {
         m.nx[0] = std::numeric_limits<float>::infinity();
         importer::writeMesh(reply, m);
     } else if (mode == "huge") { // a header claiming 2^31 vertices (80 GiB of them)
-        std::vector<unsigned char> head = replyStart(triangle(request), 32);
+        std::vector<unsigned char> head =
+            replyStart(triangle(request), importer::kReplyHeaderBytes);
         const uint64_t vertices = uint64_t(1) << 31;
         std::memcpy(head.data() + 16, &vertices, sizeof vertices);
+        writeRaw(reply, head.data(), head.size());
+    } else if (mode.rfind("warnings", 0) == 0) { // a triangle with the warnings the mode names
+        using Kind = gz::io::ImportWarning::Kind;
+        std::vector<gz::io::ImportWarning> warnings = {{Kind::DegenerateFaces, 2},
+                                                       {Kind::NormalsGenerated, 3}};
+        if (mode == "warnings_unordered") std::swap(warnings[0], warnings[1]);
+        if (mode == "warnings_twice") warnings[1].kind = warnings[0].kind;
+        if (mode == "warnings_zero") warnings[1].count = 0;
+        if (mode == "warnings_unknown") warnings[1].kind = Kind(99);
+        importer::writeMesh(reply, triangle(request), warnings);
+    } else if (mode == "points" || mode == "nopoints") { // two points (or none), indexed
+        gz::Mesh m = triangle(request);
+        m.primitive = gz::Primitive::Points;
+        m.indices = {2, 0};
+        if (mode == "nopoints") m.indices.clear();
+        importer::writeMesh(reply, m);
+    } else if (mode == "badprimitive") {
+        std::vector<unsigned char> head =
+            replyStart(triangle(request), importer::kReplyHeaderBytes);
+        head[32] = 7; // the primitive
         writeRaw(reply, head.data(), head.size());
     } else {
         importer::writeError(reply, request.path + ": unknown mode '" + mode + "'");

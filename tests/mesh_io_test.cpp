@@ -100,14 +100,14 @@ std::set<std::string> listing(const fs::path& dir) {
 }
 
 // What is wrong with a loaded mesh, or "" if it is one the engine can draw: consistent arrays and
-// in-range indices (Mesh::validate), at least one triangle, every value finite.
+// in-range indices (Mesh::validate), at least one triangle or point, every value finite.
 std::string meshProblem(const gz::Mesh& m) {
     try {
         m.validate();
     } catch (const gz::Error& e) {
         return std::string("validate: ") + e.what();
     }
-    if (m.triangleCount() == 0) return "no triangles";
+    if (m.triangleCount() == 0 && m.pointCount() == 0) return "no triangles or points";
     for (const std::vector<float>* a :
          {&m.x, &m.y, &m.z, &m.nx, &m.ny, &m.nz, &m.r, &m.g, &m.b, &m.a})
         for (float v : *a)
@@ -364,11 +364,12 @@ TEST(MeshFormats, IndexedMeshesStayIndexed) {
         EXPECT_GE(m.vertexCount(), 8u);
         EXPECT_LE(m.vertexCount(), 24u);
     }
-    // A real model: spider.obj has 762 positions and 1368 triangles (its quads triangulated, as
-    // the CLI test counts them); joined, it keeps far fewer vertices than 3 per triangle.
+    // A real model: spider.obj has 762 positions and 1368 triangles, 56 of them degenerate
+    // (removed, as the CLI test counts them); joined, it keeps far fewer vertices than 3 per
+    // triangle.
     if (!fs::exists(kModels)) GTEST_SKIP() << "no " << kModels;
     const gz::Mesh spider = gz::io::loadMesh((kModels / "OBJ/spider.obj").string(), kDefault);
-    EXPECT_EQ(spider.triangleCount(), 1368u);
+    EXPECT_EQ(spider.triangleCount(), 1312u);
     EXPECT_FALSE(spider.indices.empty());
     EXPECT_LT(spider.vertexCount(), 2 * spider.triangleCount());
 }
@@ -1695,9 +1696,10 @@ TEST(MeshHostile, BinaryJunk) {
         const fs::path p = dir / (std::string("junk.") + ext);
         writeBytes(p, junk);
         expectRejected(p);
-        // The same junk behind a valid signature.
+        // The same junk behind a valid signature. (An OBJ of vertices only is a point cloud,
+        // and "v 0 0 0" then junk one of a point: the object line asks for faces.)
         const std::map<std::string, std::string> magic = {
-            {"obj", "v 0 0 0\n"},
+            {"obj", "o junk\nv 0 0 0\n"},
             {"ply", "ply\nformat binary_little_endian 1.0\n"},
             {"stl", "solid junk\n"},
             {"off", "OFF\n"},

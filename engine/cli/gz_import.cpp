@@ -4,8 +4,8 @@
 // which assimp crashes, hangs or runs out of memory ends this process, not the caller's. The
 // command line and the reply are described in engine/src/import_process.h.
 //
-// Exit status: 0 after a reply (a mesh or an error), 3 out of memory, 2 a command line it does
-// not take (another protocol version, or not run by loadMesh).
+// Exit status: 0 after a reply (a mesh and its warnings, or an error), 3 out of memory, 2 a command
+// line it does not take (another protocol version, or not run by loadMesh).
 #include "assimp_import.h"
 #include "import_process.h"
 
@@ -20,15 +20,17 @@ int main(int argc, char** argv) {
     namespace importer = gz::io::importer;
     importer::Request request;
     if (!importer::parseRequest(argc, argv, request)) {
-        std::fprintf(stderr, "usage: gz_import GZIMPORT1 MEMORY_BYTES SECONDS R G B A PATH (run by "
-                             "gz::io::loadMesh)\n");
+        std::fprintf(stderr,
+                     "usage: gz_import %s MEMORY_BYTES SECONDS R G B A PATH (run by "
+                     "gz::io::loadMesh)\n",
+                     importer::kProtocol);
         return importer::kExitUsage;
     }
     const int reply = importer::takeReplyChannel();
     importer::limitThisProcess(request);
     try {
-        const gz::Mesh mesh = gz::io::importWithAssimp(request.path, request.color);
-        importer::writeMesh(reply, mesh);
+        const importer::Imported imported = gz::io::importWithAssimp(request.path, request.color);
+        importer::writeMesh(reply, imported.mesh, imported.warnings);
     } catch (const std::bad_alloc&) {
         std::_Exit(importer::kExitOutOfMemory);
     } catch (const std::exception& e) {

@@ -5,6 +5,8 @@
 // memory costs the caller an error instead of its process.
 #pragma once
 
+#include "import_process.h"
+
 #include <gz/mesh.h>
 
 #include <string>
@@ -20,7 +22,8 @@ std::string lowerExtension(const std::string& path);
 bool assimpReadsExtension(const std::string& ext);
 
 // The import gz::io::loadMesh describes (gz/mesh_io.h), minus the checks it makes before
-// assimp sees the file. Throws gz::Error; may crash, hang or exhaust memory on a hostile file.
-Mesh importWithAssimp(const std::string& path, const glm::vec4& defaultColor);
+// assimp sees the file, with its warnings. Throws gz::Error; may crash, hang or exhaust memory
+// on a hostile file. Uses assimp's global logger while it runs: one import at a time.
+importer::Imported importWithAssimp(const std::string& path, const glm::vec4& defaultColor);
 
 } // namespace gz::io

@@ -7,6 +7,7 @@
 #include <chrono>
 #include <cmath>
 #include <csignal>
+#include <cstddef>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -48,7 +49,7 @@ std::string oneLine(std::string s) {
 namespace gz::io::importer {
 namespace {
 
-constexpr std::array<char, 8> kMagic = {'G', 'Z', 'I', 'M', 'P', 'O', 'R', '1'};
+constexpr std::array<char, 8> kMagic = {'G', 'Z', 'I', 'M', 'P', 'O', 'R', '2'};
 enum class Status : uint32_t { Mesh = 1, Error = 2 };
 
 struct ReplyHeader {
@@ -57,7 +58,20 @@ struct ReplyHeader {
     uint32_t messageBytes = 0;
     uint64_t vertices = 0;
     uint64_t indices = 0;
+    uint32_t primitive = 0; // gz::Primitive
+    uint32_t warnings = 0;  // WarningRecords after the header
 };
+static_assert(sizeof(ReplyHeader) == kReplyHeaderBytes && offsetof(ReplyHeader, vertices) == 16 &&
+              offsetof(ReplyHeader, indices) == 24);
+
+struct WarningRecord {
+    uint32_t kind = 0; // ImportWarning::Kind
+    uint32_t zero = 0;
+    uint64_t count = 0;
+};
+static_assert(sizeof(WarningRecord) == 16);
+// One per kind.
+constexpr uint32_t kWarningKinds = uint32_t(ImportWarning::Kind::NormalsGenerated) + 1;
 
 // Error messages longer than this are cut (they are one line for a person to read).
 constexpr uint32_t kMaxMessage = 4096;
@@ -302,12 +316,20 @@ int takeReplyChannel() {
     return fd;
 }
 
-bool writeMesh(int fd, const Mesh& mesh) {
+bool writeMesh(int fd, const Mesh& mesh, const std::vector<ImportWarning>& warnings) {
     ReplyHeader header;
     header.status = Status::Mesh;
     header.vertices = mesh.vertexCount();
     header.indices = mesh.indices.size();
+    header.primitive = uint32_t(mesh.primitive);
+    header.warnings = uint32_t(warnings.size());
     if (!writeAll(fd, &header, sizeof header)) return false;
+    for (const ImportWarning& w : warnings) {
+        WarningRecord record;
+        record.kind = uint32_t(w.kind);
+        record.count = w.count;
+        if (!writeAll(fd, &record, sizeof record)) return false;
+    }
     for (const std::vector<float>* a : mesh.attributes())
         if (!writeArray(fd, *a)) return false;
     return writeArray(fd, mesh.indices);
@@ -323,7 +345,7 @@ bool writeError(int fd, const std::string& message) {
 
 // --- The parent's side ----------------------------------------------------------------------
 
-Mesh run(const std::string& program, const Request& request) {
+Imported run(const std::string& program, const Request& request) {
     const std::string& path = request.path;
     const auto fail = [&](const std::string& why) -> Error {
         return Error(path + ": cannot import: " + why);
@@ -430,7 +452,6 @@ Mesh run(const std::string& program, const Request& request) {
         throw cutShort(r);
     if (header.magic != kMagic) throw malformed("no reply header");
 
-    Mesh mesh;
     if (header.status == Status::Error) {
         if (header.messageBytes > kMaxMessage) throw malformed("an error message too long");
         std::string message(header.messageBytes, '\0');
@@ -444,6 +465,24 @@ Mesh run(const std::string& program, const Request& request) {
         throw fail(message);
     }
     if (header.status != Status::Mesh) throw malformed("an unknown status");
+    if (header.primitive != uint32_t(Primitive::Triangles) &&
+        header.primitive != uint32_t(Primitive::Points))
+        throw malformed("an unknown primitive");
+    if (header.warnings > kWarningKinds) throw malformed("too many warnings");
+    Imported imported;
+    for (uint32_t w = 0; w < header.warnings; ++w) {
+        WarningRecord record;
+        if (Read r = readAll(child.fd(), &record, sizeof record, deadline); r != Read::Done)
+            throw cutShort(r);
+        // One per kind, in the order of the kinds, each for something that happened.
+        if (record.kind >= kWarningKinds || record.zero != 0 || record.count == 0 ||
+            (!imported.warnings.empty() && record.kind <= uint32_t(imported.warnings.back().kind)))
+            throw malformed("a warning of kind " + std::to_string(record.kind) + ", count " +
+                            std::to_string(record.count));
+        imported.warnings.push_back({ImportWarning::Kind(record.kind), record.count});
+    }
+    Mesh& mesh = imported.mesh;
+    mesh.primitive = Primitive(header.primitive);
     // The child could not have held more than its memory limit.
     const uint64_t memory = request.memoryBytes ? request.memoryBytes : UINT64_MAX;
     if (header.vertices > UINT32_MAX || header.indices > memory / sizeof(uint32_t) ||
@@ -468,7 +507,10 @@ Mesh run(const std::string& program, const Request& request) {
     finish("the mesh");
 
     // What the engine relies on, checked again on this side of the pipe.
-    if (mesh.indices.empty() || mesh.indices.size() % 3 != 0) throw malformed("no whole triangles");
+    if (mesh.primitive == Primitive::Triangles &&
+        (mesh.indices.empty() || mesh.indices.size() % 3 != 0))
+        throw malformed("no whole triangles");
+    if (mesh.primitive == Primitive::Points && mesh.indices.empty()) throw malformed("no points");
     try {
         mesh.validate();
     } catch (const Error& e) {
@@ -481,7 +523,7 @@ Mesh run(const std::string& program, const Request& request) {
     for (size_t v = 0; v < mesh.vertexCount(); ++v)
         if (!std::isfinite(mesh.nx[v]) || !std::isfinite(mesh.ny[v]) || !std::isfinite(mesh.nz[v]))
             mesh.nx[v] = mesh.ny[v] = mesh.nz[v] = 0.f;
-    return mesh;
+    return imported;
 }
 
 } // namespace gz::io::importer

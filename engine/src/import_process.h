@@ -8,16 +8,19 @@
 // the deadline passes, and trusts nothing in the reply it has not checked.
 //
 // The child's stdin and stderr are /dev/null (stderr is the caller's with GZ_IMPORTER_STDERR=1).
-// Command line: gz_import GZIMPORT1 MEMORY_BYTES SECONDS R G B A PATH: the protocol's name and
+// Command line: gz_import GZIMPORT2 MEMORY_BYTES SECONDS R G B A PATH: the protocol's name and
 // version (a gz_import of another version exits 2), a decimal integer, a decimal double
 // (%.17g), then hexadecimal floats as printf's %a writes them, so the default color arrives bit
 // for bit.
-// Reply: a ReplyHeader, then for a mesh its ten attribute arrays (x y z nx ny nz r g b a) of
-// `vertices` floats each and `indices` uint32_t values, for an error `messageBytes` of text.
-// Host byte order: both ends run on one machine.
+// Reply: a ReplyHeader (kReplyHeaderBytes), then for a mesh `warnings` records (a uint32_t
+// ImportWarning::Kind, 4 bytes of zeros, a uint64_t count; kinds in increasing order), its ten
+// attribute arrays (x y z nx ny nz r g b a) of `vertices` floats each and `indices` uint32_t
+// values (the header's `primitive` says whether three per triangle or one per point); for an
+// error `messageBytes` of text. Host byte order: both ends run on one machine.
 #pragma once
 
 #include <gz/mesh.h>
+#include <gz/mesh_io.h>
 
 #include <cstdint>
 #include <string>
@@ -35,7 +38,16 @@ std::string oneLine(std::string s);
 
 namespace gz::io::importer {
 
-constexpr const char* kProtocol = "GZIMPORT1";
+constexpr const char* kProtocol = "GZIMPORT2";
+// The reply header's size: magic, status, message length, vertex count (at byte 16), index
+// count (at byte 24), primitive, warning count.
+constexpr size_t kReplyHeaderBytes = 40;
+
+// A mesh as the importer delivers it, with the warnings of its import.
+struct Imported {
+    Mesh mesh;
+    std::vector<ImportWarning> warnings; // at most one per kind, in the order of the kinds
+};
 
 struct Request {
     std::string path;
@@ -65,14 +77,15 @@ void limitThisProcess(const Request& request);
 int takeReplyChannel();
 
 // Write a complete reply; false when the pipe is gone (the parent gave up).
-bool writeMesh(int fd, const Mesh& mesh);
+bool writeMesh(int fd, const Mesh& mesh, const std::vector<ImportWarning>& warnings = {});
 bool writeError(int fd, const std::string& message);
 
 // --- The parent's side ----------------------------------------------------------------------
 
-// Runs `program` on the request and returns the mesh it read. Every failure is a gz::Error naming
-// request.path: the program's own error, or that it could not start, crashed, timed out, ran out
-// of memory or replied something malformed. Never leaves a child running or unreaped.
-Mesh run(const std::string& program, const Request& request);
+// Runs `program` on the request and returns the mesh it read and its warnings. Every failure is
+// a gz::Error naming request.path: the program's own error, or that it could not start, crashed,
+// timed out, ran out of memory or replied something malformed (warnings included: an unknown
+// kind, a count of 0, kinds out of order). Never leaves a child running or unreaped.
+Imported run(const std::string& program, const Request& request);
 
 } // namespace gz::io::importer

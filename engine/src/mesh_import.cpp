@@ -17,6 +17,7 @@
 #include <fstream>
 #include <sstream>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 #include <unistd.h>
@@ -636,6 +637,25 @@ std::string importerPath(const ImportOptions& options) {
     return "";
 }
 
+std::string ImportWarning::text() const {
+    const auto n = [&](const char* one, const char* many) {
+        return std::to_string(count) + " " + (count == 1 ? one : many);
+    };
+    switch (kind) {
+    case Kind::FacesOutOfRange:
+        return n("face", "faces") + " dropped (index out of range)";
+    case Kind::DegenerateFaces:
+        return n("degenerate face", "degenerate faces") + " removed (no area)";
+    case Kind::PointsSkipped:
+        return n("point", "points") + " skipped (the file has triangles)";
+    case Kind::LinesSkipped:
+        return n("line", "lines") + " skipped (lines are not drawn)";
+    case Kind::NormalsGenerated:
+        return n("normal", "normals") + " generated (none in the file)";
+    }
+    return n("change", "changes") + " (unknown kind " + std::to_string(int(kind)) + ")";
+}
+
 bool isSeedFormat(const std::string& path) {
     const std::string ext = lowerExtension(path);
     if (ext.empty() || ext == ".tris" || ext == ".tri" || ext == ".txt") return true;
@@ -681,7 +701,10 @@ Mesh loadMesh(const std::string& path, const glm::vec4& defaultColor,
         options.memoryBytes > 0
             ? options.memoryBytes
             : (uint64_t(1) << 30) + std::min<uint64_t>(fileBytes, 1ull << 40) * 64;
-    return importer::run(program, request);
+    importer::Imported imported = importer::run(program, request);
+    if (options.onWarning)
+        for (const ImportWarning& w : imported.warnings) options.onWarning(w);
+    return std::move(imported.mesh);
 }
 
 Mesh loadMesh(const std::string& path, const glm::vec4& defaultColor) {
