@@ -25,7 +25,7 @@ target_compile_definitions(gz_test PRIVATE GZ_DATA_DIR="${PROJECT_SOURCE_DIR}/da
 gtest_discover_tests(gz_test DISCOVERY_TIMEOUT 60)
 
 # The CLI as a user runs it (exit codes, stderr, files): its own binary, driving gzrender.
-add_executable(gz_cli_test cli_test.cpp)
+add_executable(gz_cli_test cli_test.cpp cli_warnings_test.cpp)
 target_link_libraries(gz_cli_test PRIVATE gz_options GTest::gtest GTest::gtest_main)
 target_compile_definitions(gz_cli_test PRIVATE GZ_DATA_DIR="${PROJECT_SOURCE_DIR}/data"
     GZ_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data" GZRENDER_PATH="$<TARGET_FILE:gzrender>" GZ_IMPORT_PATH="$<TARGET_FILE:gz_import>")

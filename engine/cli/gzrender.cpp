@@ -1,7 +1,8 @@
 // gzrender — renders a scene script to image files.
 //
 // Exit codes: 0 success; 1 bad input or I/O (one line on stderr: "file:line: expected ...");
-// 2 usage error (a message and the usage line on stderr).
+// 2 usage error (a message and the usage line on stderr). What a mesh import dropped or changed
+// is told on stderr as "warning: PATH: ..." lines (gz::io::ImportWarning), even with --quiet.
 #include "json_string.h"
 #include "script.h"
 #include <gz/mesh_io.h>
@@ -13,6 +14,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
+#include <set>
 #include <stdexcept>
 #include <string>
 #include <thread>
@@ -34,7 +36,8 @@ constexpr const char* kHelp =
     "  --repeat N                render each saved frame N more times, for timing\n"
     "  --stats                   print one JSON object per saved image to stdout\n"
     "  --quiet                   no progress on stderr (shown only when stderr is a terminal,\n"
-    "                            for scripts with several saves or with --repeat)\n"
+    "                            for scripts with several saves or with --repeat); warnings\n"
+    "                            of what a mesh import dropped or changed still show\n"
     "  --isa auto|avx512|avx2|baseline\n"
     "                            the kernels' instruction set (default: the best this CPU runs)\n"
     "  --help                    this text\n"
@@ -191,8 +194,19 @@ int render(const Cli& cli) {
     const char* backend = gz::backendName(gz.backend());
 
     gz::script::Host host;
-    host.loadMesh = [](const std::string& path, const glm::vec4& color) {
-        return gz::io::loadMesh(path, color);
+    // What an import dropped or changed: "warning: PATH: 1 face dropped (index out of range)",
+    // with the path as loadMesh got it (resolved against the script's folder, as in errors),
+    // once per file (one drawn in several colors is loaded once per color). Not progress:
+    // --quiet keeps them.
+    std::set<std::string> warned;
+    host.loadMesh = [&warned](const std::string& path, const glm::vec4& color) {
+        gz::io::ImportOptions options;
+        if (warned.insert(path).second) {
+            options.onWarning = [&path](const gz::io::ImportWarning& w) {
+                std::fprintf(stderr, "warning: %s: %s\n", path.c_str(), w.text().c_str());
+            };
+        }
+        return gz::io::loadMesh(path, color, options);
     };
     host.save = [](const gz::Image& image, const std::string& path) { image.save(path); };
     if (cli.stats) {
