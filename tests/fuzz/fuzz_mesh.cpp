@@ -1,8 +1,8 @@
 // fuzz_mesh.cpp — mesh import (gz::io::loadMesh, through assimp or the seed's reader) on
 // arbitrary bytes. loadMesh reads files, so each input is written to a file on tmpfs; its first
 // byte picks the file's extension (assimp chooses its importer by extension, then by content)
-// and the rest is the file. A mesh that loads is validated and rendered on every backend (see
-// fuzz_common.h for what counts as a bug).
+// and the rest is the file. A mesh that loads (triangles or points) is validated and rendered on
+// every backend, and its warnings checked (see fuzz_common.h for what counts as a bug).
 //
 // assimp runs in loadMesh's import process (the gz_import program next to this one, built with
 // the same sanitizers): a crash, hang or runaway allocation there must come back as a gz::Error.
@@ -16,6 +16,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <fstream>
+#include <vector>
 
 #include <unistd.h>
 
@@ -73,9 +74,22 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
         if (!file) gzfuzz::bug("cannot write " + path);
     }
     gz::Mesh mesh;
+    // Warnings (what the import dropped or changed): one per kind, in the order of the kinds,
+    // each with a count, and never for a file that fails.
+    std::vector<gz::io::ImportWarning> warnings;
+    gz::io::ImportOptions options = importOptions();
+    options.onWarning = [&](const gz::io::ImportWarning& w) {
+        if (w.count == 0) gzfuzz::bug("a warning with a count of 0: " + w.text());
+        if (!warnings.empty() && w.kind <= warnings.back().kind)
+            gzfuzz::bug("warnings out of order: " + warnings.back().text() + ", then " + w.text());
+        if (w.text().find('\n') != std::string::npos) gzfuzz::bug("a warning of two lines");
+        warnings.push_back(w);
+    };
     try {
-        mesh = gz::io::loadMesh(path, {0.8f, 0.7f, 0.6f, 1.f}, importOptions());
+        mesh = gz::io::loadMesh(path, {0.8f, 0.7f, 0.6f, 1.f}, options);
     } catch (const gz::Error& e) {
+        if (!warnings.empty())
+            gzfuzz::bug("warnings for a file that failed: " + warnings[0].text());
         gzfuzz::checkMessage(e, path + ":", gzfuzz::Text::OneLine);
         gzfuzz::note(e.what());
         std::filesystem::remove(path);
@@ -88,7 +102,11 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
         gzfuzz::bug(std::string("loaded mesh fails validate(): ") + e.what());
     }
     gzfuzz::note("loaded " + std::to_string(mesh.vertexCount()) + " vertices, " +
-                 std::to_string(mesh.triangleCount()) + " triangles");
+                 std::to_string(mesh.triangleCount()) + " triangles, " +
+                 std::to_string(mesh.pointCount()) + " points");
+    for (const gz::io::ImportWarning& w : warnings) gzfuzz::note("warning: " + w.text());
+    if (mesh.triangleCount() == 0 && mesh.pointCount() == 0)
+        gzfuzz::bug("a loaded mesh of neither triangles nor points");
     const std::string error = gzfuzz::checkBackendsAgree(
         [&](gz::Gz& gz, gzfuzz::Outcome& out) { gzfuzz::renderMesh(gz, mesh, out); });
     if (!error.empty()) gzfuzz::bug("rendering a valid mesh failed: " + error);
