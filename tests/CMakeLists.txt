@@ -36,7 +36,7 @@ set_source_files_properties(math_probe_avx512.cpp PROPERTIES COMPILE_OPTIONS
 gtest_discover_tests(gz_test DISCOVERY_TIMEOUT 60)
 
 # The CLI as a user runs it (exit codes, stderr, files): its own binary, driving gzrender.
-add_executable(gz_cli_test cli_test.cpp seed_program_test.cpp)
+add_executable(gz_cli_test cli_test.cpp cli_warnings_test.cpp seed_program_test.cpp)
 target_link_libraries(gz_cli_test PRIVATE gz_options GTest::gtest GTest::gtest_main)
 target_compile_definitions(gz_cli_test PRIVATE GZ_DATA_DIR="${PROJECT_SOURCE_DIR}/data"
     GZ_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data" GZRENDER_PATH="$<TARGET_FILE:gzrender>" GZ_IMPORT_PATH="$<TARGET_FILE:gz_import>"
@@ -46,7 +46,7 @@ gtest_discover_tests(gz_cli_test DISCOVERY_TIMEOUT 60)
 
 # Mesh import through assimp and image files through OpenImageIO: Gz::io, its own binary (it
 # pays OpenImageIO's start-up once, and keeps it out of the unit tests).
-add_executable(gz_io_test mesh_io_test.cpp readme_images_test.cpp)
+add_executable(gz_io_test import_warnings_test.cpp mesh_io_test.cpp readme_images_test.cpp)
 target_include_directories(gz_io_test PRIVATE ${PROJECT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/engine/src)
 target_link_libraries(gz_io_test PRIVATE gz_io gz_reference gz_options GTest::gtest GTest::gtest_main
     PkgConfig::OpenImageIO)
