@@ -114,22 +114,29 @@ pkg_check_modules(OpenImageIO REQUIRED IMPORTED_TARGET OpenImageIO)
 find_package(assimp REQUIRED)
 # assimp reads mesh files in a process of its own, gz_import (engine/src/import_process.h): a
 # file that crashes or exhausts it then costs an error, not the caller's process. Both gz_io
-# (loadMesh, which starts it) and gz_import itself hold the protocol and the assimp reader.
-add_library(gz_assimp_import OBJECT engine/src/assimp_import.cpp engine/src/import_process.cpp)
+# (loadMesh, which starts it) and gz_import itself hold the protocol and the list of extensions
+# assimp reads (assimp_extensions.cpp, which needs no assimp); only gz_import the reader. So a
+# program that links gz_io (gzrender) does not load assimp and its dependencies at start-up.
+add_library(gz_import_protocol OBJECT engine/src/import_process.cpp
+    engine/src/assimp_extensions.cpp)
+target_include_directories(gz_import_protocol PRIVATE ${PROJECT_SOURCE_DIR} engine/include engine/src)
+target_link_libraries(gz_import_protocol PRIVATE gz_options glm::glm)
+add_library(gz_assimp_import OBJECT engine/src/assimp_import.cpp)
 target_include_directories(gz_assimp_import PRIVATE ${PROJECT_SOURCE_DIR} engine/include engine/src)
 target_link_libraries(gz_assimp_import PRIVATE gz_options glm::glm assimp::assimp)
 
-add_executable(gz_import engine/cli/gz_import.cpp $<TARGET_OBJECTS:gz_assimp_import>)
+add_executable(gz_import engine/cli/gz_import.cpp $<TARGET_OBJECTS:gz_assimp_import>
+    $<TARGET_OBJECTS:gz_import_protocol>)
 target_include_directories(gz_import PRIVATE ${PROJECT_SOURCE_DIR} engine/src)
 target_link_libraries(gz_import PRIVATE gz_engine gz_options assimp::assimp)
 set_target_properties(gz_import PROPERTIES EXPORT_NAME import)
 add_executable(Gz::import ALIAS gz_import)
 
 add_library(gz_io STATIC engine/src/image_io.cpp engine/src/mesh_import.cpp
-    $<TARGET_OBJECTS:gz_assimp_import>)
+    $<TARGET_OBJECTS:gz_import_protocol>)
 target_include_directories(gz_io PRIVATE ${PROJECT_SOURCE_DIR} engine/src)
 target_link_libraries(gz_io PUBLIC gz_engine
-    PRIVATE $<BUILD_INTERFACE:gz_options> PkgConfig::OpenImageIO assimp::assimp)
+    PRIVATE $<BUILD_INTERFACE:gz_options> PkgConfig::OpenImageIO)
 # The last place loadMesh looks for gz_import: where `cmake --install` puts it.
 target_compile_definitions(gz_io PRIVATE
     GZ_IMPORTER_INSTALLED="${CMAKE_INSTALL_FULL_LIBEXECDIR}/gz/gz_import")

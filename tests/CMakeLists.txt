@@ -34,9 +34,11 @@ gtest_discover_tests(gz_cli_test DISCOVERY_TIMEOUT 60)
 
 # Mesh import through assimp and image files through OpenImageIO: Gz::io, its own binary (it
 # pays OpenImageIO's start-up once, and keeps it out of the unit tests).
-add_executable(gz_io_test mesh_io_test.cpp)
+# It checks Gz's list of assimp's extensions against assimp itself, so it links assimp.
+add_executable(gz_io_test mesh_io_test.cpp assimp_extensions_test.cpp)
 target_include_directories(gz_io_test PRIVATE ${PROJECT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/engine/src)
-target_link_libraries(gz_io_test PRIVATE gz_io gz_reference gz_options GTest::gtest GTest::gtest_main)
+target_link_libraries(gz_io_test PRIVATE gz_io gz_reference gz_options GTest::gtest GTest::gtest_main
+    assimp::assimp)
 target_compile_definitions(gz_io_test PRIVATE GZ_DATA_DIR="${PROJECT_SOURCE_DIR}/data"
     GZ_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
     GZ_MISBEHAVE_PATH="$<TARGET_FILE:gz_import_misbehave>")

@@ -9,10 +9,8 @@
 
 #include <algorithm>
 #include <array>
-#include <cctype>
 #include <cmath>
 #include <cstring>
-#include <filesystem>
 #include <new>
 #include <numeric>
 #include <vector>
@@ -20,12 +18,6 @@
 #include <glm/geometric.hpp>
 
 namespace gz::io {
-
-std::string lowerExtension(const std::string& path) {
-    std::string ext = std::filesystem::path(path).extension().string();
-    for (char& c : ext) c = char(std::tolower(static_cast<unsigned char>(c)));
-    return ext;
-}
 
 namespace {
 
@@ -159,10 +151,6 @@ void append(const std::string& path, const aiScene& scene, unsigned index,
 }
 
 } // namespace
-
-bool assimpReadsExtension(const std::string& ext) {
-    return Assimp::Importer().IsExtensionSupported(ext);
-}
 
 Mesh importWithAssimp(const std::string& path, const glm::vec4& defaultColor) {
     Assimp::Importer importer;

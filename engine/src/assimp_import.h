@@ -7,6 +7,7 @@
 
 #include <gz/mesh.h>
 
+#include <span>
 #include <string>
 
 #include <glm/glm.hpp>
@@ -17,7 +18,13 @@ namespace gz::io {
 std::string lowerExtension(const std::string& path);
 
 // Whether assimp has an importer for files with extension `ext` (lower case, with the dot).
+// Answered from assimpExtensions(), so that a program asking need not load assimp
+// (assimp_extensions.cpp).
 bool assimpReadsExtension(const std::string& ext);
+
+// The extensions assimp 5.2 imports, as Assimp::Importer::GetExtensionList() lists them (lower
+// case, without its "*."); gz_io_test checks the list against the assimp it links.
+std::span<const char* const> assimpExtensions();
 
 // The import gz::io::loadMesh describes (gz/mesh_io.h), minus the checks it makes before
 // assimp sees the file. Throws gz::Error; may crash, hang or exhaust memory on a hostile file.

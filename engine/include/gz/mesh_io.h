@@ -1,4 +1,4 @@
-// gz/mesh_io.h — mesh files into gz::Mesh (part of Gz::io, the only part of Gz that links assimp).
+// gz/mesh_io.h — mesh files into gz::Mesh (part of Gz::io; assimp runs in the gz_import program).
 //
 // Consumes: a path. Produces: an indexed or (seed format) unindexed gz::Mesh in object space.
 #pragma once
