@@ -106,12 +106,31 @@ endif()
 set_target_properties(gz_engine PROPERTIES EXPORT_NAME engine)
 add_library(Gz::engine ALIAS gz_engine)
 
-# --- I/O: OpenImageIO writes images, assimp reads meshes ---------------------------------------
+# --- I/O: image files, and mesh files through assimp ------------------------------------------
+# Neither OpenImageIO nor assimp is linked into Gz::io, so a program that links it (gzrender)
+# starts without loading them and their ~260 shared libraries (0.3 s before they were split
+# off): Image::save encodes PNG, BMP, TGA, JPEG and PPM itself (libpng, libjpeg) and loads
+# OpenImageIO, in the gz_image_oiio module, only for a file of another format; assimp runs in
+# the gz_import program.
+find_package(PNG REQUIRED)
+find_package(JPEG REQUIRED)
+find_package(ZLIB REQUIRED)
 # OpenImageIO through pkg-config: Debian 12's CMake export of it names files of other packages
 # (/usr/bin/iconvert, PyImath, /usr/include/opencv4) and fails unless those are installed.
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(OpenImageIO REQUIRED IMPORTED_TARGET OpenImageIO)
 find_package(assimp REQUIRED)
+
+# The module Image::save dlopen()s for the formats it does not encode itself (image_oiio.h).
+# Built next to the programs (bin/), where they find it; installed in <libdir>/gz.
+add_library(gz_image_oiio MODULE engine/src/image_oiio.cpp)
+target_include_directories(gz_image_oiio PRIVATE engine/src)
+target_link_libraries(gz_image_oiio PRIVATE gz_options PkgConfig::OpenImageIO)
+set_target_properties(gz_image_oiio PROPERTIES PREFIX "" EXPORT_NAME image_oiio
+    LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin
+    CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
+add_library(Gz::image_oiio ALIAS gz_image_oiio)
+
 # assimp reads mesh files in a process of its own, gz_import (engine/src/import_process.h): a
 # file that crashes or exhausts it then costs an error, not the caller's process. Both gz_io
 # (loadMesh, which starts it) and gz_import itself hold the protocol and the list of extensions
@@ -132,16 +151,21 @@ target_link_libraries(gz_import PRIVATE gz_engine gz_options assimp::assimp)
 set_target_properties(gz_import PROPERTIES EXPORT_NAME import)
 add_executable(Gz::import ALIAS gz_import)
 
-add_library(gz_io STATIC engine/src/image_io.cpp engine/src/mesh_import.cpp
-    $<TARGET_OBJECTS:gz_import_protocol>)
+add_library(gz_io STATIC engine/src/image_io.cpp engine/src/image_write.cpp
+    engine/src/mesh_import.cpp $<TARGET_OBJECTS:gz_import_protocol>)
 target_include_directories(gz_io PRIVATE ${PROJECT_SOURCE_DIR} engine/src)
 target_link_libraries(gz_io PUBLIC gz_engine
-    PRIVATE $<BUILD_INTERFACE:gz_options> PkgConfig::OpenImageIO)
-# The last place loadMesh looks for gz_import: where `cmake --install` puts it.
+    PRIVATE $<BUILD_INTERFACE:gz_options> PNG::PNG JPEG::JPEG ZLIB::ZLIB ${CMAKE_DL_LIBS})
+# The last places loadMesh and Image::save look for gz_import and the module: where
+# `cmake --install` puts them (see importerPath in gz/mesh_io.h, oiioModulePath in image_io.h).
 target_compile_definitions(gz_io PRIVATE
-    GZ_IMPORTER_INSTALLED="${CMAKE_INSTALL_FULL_LIBEXECDIR}/gz/gz_import")
-# Whatever links gz_io in this tree finds gz_import next to itself (bin/): build it first.
-add_dependencies(gz_io gz_import)
+    GZ_IMPORTER_INSTALLED="${CMAKE_INSTALL_FULL_LIBEXECDIR}/gz/gz_import"
+    GZ_OIIO_MODULE_RELATIVE="${CMAKE_INSTALL_LIBDIR}/gz/$<TARGET_FILE_NAME:gz_image_oiio>"
+    GZ_OIIO_MODULE_INSTALLED="${CMAKE_INSTALL_FULL_LIBDIR}/gz/$<TARGET_FILE_NAME:gz_image_oiio>"
+    GZ_OIIO_MODULE_NAME="$<TARGET_FILE_NAME:gz_image_oiio>")
+# Whatever links gz_io in this tree finds gz_import and the module next to itself (bin/): build
+# them first.
+add_dependencies(gz_io gz_import gz_image_oiio)
 set_target_properties(gz_io PROPERTIES EXPORT_NAME io)
 add_library(Gz::io ALIAS gz_io)
 
@@ -171,7 +195,7 @@ endif()
 # `cmake --install build --prefix P`, then in another project:
 #     find_package(Gz REQUIRED)                   # Gz::engine (and Gz::io if its deps are found)
 #     find_package(Gz REQUIRED COMPONENTS io)     # Gz::io required
-# Two export sets, so that a Gz::engine user needs neither OpenImageIO nor assimp installed:
+# Two export sets, so that a Gz::engine user needs none of the I/O libraries installed:
 # GzConfig.cmake loads GzIoTargets.cmake only when the I/O dependencies are found.
 # The kernel objects ($<TARGET_OBJECTS:...> in gz_engine's sources) are inside libgz_engine.a,
 # so the kernel OBJECT libraries themselves are neither installed nor exported.
@@ -182,6 +206,8 @@ install(TARGETS gz_io EXPORT GzIoTargets
     ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(TARGETS gz_import EXPORT GzIoTargets
     RUNTIME DESTINATION ${CMAKE_INSTALL_LIBEXECDIR}/gz)
+install(TARGETS gz_image_oiio EXPORT GzIoTargets
+    LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}/gz)
 install(DIRECTORY engine/include/gz DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}
     FILES_MATCHING PATTERN "*.h")
 install(EXPORT GzTargets NAMESPACE Gz:: DESTINATION ${GZ_INSTALL_CMAKEDIR})

@@ -3,6 +3,7 @@
 set -euo pipefail
 packages=(g++ cmake make pkg-config libgtest-dev libbenchmark-dev libxsimd-dev xtl-dev libglm-dev
           libopenimageio-dev libassimp-dev libtbb-dev
+          libpng-dev libjpeg-dev zlib1g-dev # Image::save's own PNG and JPEG encoders
           assimp-testmodels) # real-world models (broken ones too) for the mesh-import tests
 missing=()
 for p in "${packages[@]}"; do

@@ -25,20 +25,24 @@ target_compile_definitions(gz_test PRIVATE GZ_DATA_DIR="${PROJECT_SOURCE_DIR}/da
 gtest_discover_tests(gz_test DISCOVERY_TIMEOUT 60)
 
 # The CLI as a user runs it (exit codes, stderr, files): its own binary, driving gzrender.
-add_executable(gz_cli_test cli_test.cpp)
+add_executable(gz_cli_test cli_test.cpp cli_image_test.cpp)
 target_link_libraries(gz_cli_test PRIVATE gz_options GTest::gtest GTest::gtest_main)
 target_compile_definitions(gz_cli_test PRIVATE GZ_DATA_DIR="${PROJECT_SOURCE_DIR}/data"
-    GZ_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data" GZRENDER_PATH="$<TARGET_FILE:gzrender>" GZ_IMPORT_PATH="$<TARGET_FILE:gz_import>")
-add_dependencies(gz_cli_test gzrender gz_import)
+    GZ_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data" GZRENDER_PATH="$<TARGET_FILE:gzrender>" GZ_IMPORT_PATH="$<TARGET_FILE:gz_import>"
+    GZ_OIIO_MODULE_PATH="$<TARGET_FILE:gz_image_oiio>"
+    GZ_OIIO_MODULE_NAME="$<TARGET_FILE_NAME:gz_image_oiio>"
+    GZ_OIIO_MODULE_RELATIVE="${CMAKE_INSTALL_LIBDIR}/gz/$<TARGET_FILE_NAME:gz_image_oiio>"
+    GZ_OIIO_MODULE_INSTALLED="${CMAKE_INSTALL_FULL_LIBDIR}/gz/$<TARGET_FILE_NAME:gz_image_oiio>")
+add_dependencies(gz_cli_test gzrender gz_import gz_image_oiio)
 gtest_discover_tests(gz_cli_test DISCOVERY_TIMEOUT 60)
 
-# Mesh import through assimp and image files through OpenImageIO: Gz::io, its own binary (it
-# pays OpenImageIO's start-up once, and keeps it out of the unit tests).
-# It checks Gz's list of assimp's extensions against assimp itself, so it links assimp.
-add_executable(gz_io_test mesh_io_test.cpp assimp_extensions_test.cpp)
+# Mesh import through assimp and image files: Gz::io, its own binary (it pays OpenImageIO's
+# start-up once, and keeps it out of the unit tests). It reads images back with OpenImageIO and
+# checks Gz's list of assimp's extensions against assimp itself, so it links both.
+add_executable(gz_io_test mesh_io_test.cpp image_write_test.cpp assimp_extensions_test.cpp)
 target_include_directories(gz_io_test PRIVATE ${PROJECT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/engine/src)
 target_link_libraries(gz_io_test PRIVATE gz_io gz_reference gz_options GTest::gtest GTest::gtest_main
-    assimp::assimp)
+    PkgConfig::OpenImageIO assimp::assimp)
 target_compile_definitions(gz_io_test PRIVATE GZ_DATA_DIR="${PROJECT_SOURCE_DIR}/data"
     GZ_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
     GZ_MISBEHAVE_PATH="$<TARGET_FILE:gz_import_misbehave>")

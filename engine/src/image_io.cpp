@@ -1,23 +1,46 @@
-// image_io.cpp — Image::save through OpenImageIO (part of Gz::io).
-#include <gz/image.h>
-#include <gz/mesh.h>
+// image_io.cpp — Image::save: PNG, BMP, TGA, JPEG and PPM through Gz's own encoders
+// (image_write.h), every other format through OpenImageIO in the gz_image_oiio module
+// (image_oiio.h), loaded on first use (part of Gz::io).
+#include "image_io.h"
 
-#include <OpenImageIO/filesystem.h>
-#include <OpenImageIO/imageio.h>
+#include "image_oiio.h"
+#include "image_write.h"
+
+#include <gz/mesh.h>
 
 #include <algorithm>
 #include <cctype>
 #include <cerrno>
+#include <cstdlib>
 #include <cstring>
+#include <dlfcn.h>
 #include <fcntl.h>
 #include <filesystem>
+#include <mutex>
+#include <new>
 #include <system_error>
 #include <unistd.h>
+#include <vector>
+
+#ifndef GZ_OIIO_MODULE_NAME
+#define GZ_OIIO_MODULE_NAME "gz_image_oiio.so"
+#endif
+#ifndef GZ_OIIO_MODULE_RELATIVE
+#define GZ_OIIO_MODULE_RELATIVE "lib/gz/gz_image_oiio.so"
+#endif
+#ifndef GZ_OIIO_MODULE_INSTALLED
+#define GZ_OIIO_MODULE_INSTALLED ""
+#endif
 
 namespace gz {
+namespace io {
 namespace {
 
-std::string lowerExtension(const std::filesystem::path& p) {
+namespace fs = std::filesystem;
+
+constexpr const char* kModuleName = GZ_OIIO_MODULE_NAME;
+
+std::string lowerExtension(const fs::path& p) {
     std::string ext = p.extension().string();
     std::transform(ext.begin(), ext.end(), ext.begin(),
                    [](unsigned char c) { return std::tolower(c); });
@@ -26,11 +49,22 @@ std::string lowerExtension(const std::filesystem::path& p) {
 
 bool isFloatFormat(const std::string& ext) { return ext == ".exr" || ext == ".hdr"; }
 
+bool isFile(const fs::path& p) {
+    std::error_code ec;
+    return fs::is_regular_file(p, ec);
+}
+
+// The folder of the running program, or "" where /proc does not say.
+fs::path programFolder() {
+    std::error_code ec;
+    const fs::path self = fs::read_symlink("/proc/self/exe", ec);
+    return ec ? fs::path() : self.parent_path();
+}
+
 // Writes `bytes` to `path` and syncs it; any failure (a full disk, a file-size limit) calls
 // fail(why), which throws.
 template <class Fail>
-void writeWhole(const std::filesystem::path& path, const std::vector<unsigned char>& bytes,
-                Fail&& fail) {
+void writeWhole(const fs::path& path, const std::vector<unsigned char>& bytes, Fail&& fail) {
     const int fd = ::open(path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
     if (fd < 0) fail(std::string("cannot write (") + std::strerror(errno) + ")");
     size_t done = 0;
@@ -48,64 +82,131 @@ void writeWhole(const std::filesystem::path& path, const std::vector<unsigned ch
         fail(std::string("write failed (") + std::strerror(errno) + ")");
 }
 
+// Where oiioModulePath() looks without GZ_OIIO_MODULE, in order.
+std::vector<fs::path> moduleCandidates() {
+    std::vector<fs::path> all;
+    if (const fs::path folder = programFolder(); !folder.empty()) {
+        all.push_back(folder / kModuleName);
+        all.push_back((folder / ".." / GZ_OIIO_MODULE_RELATIVE).lexically_normal());
+    }
+    if (*GZ_OIIO_MODULE_INSTALLED) all.push_back(GZ_OIIO_MODULE_INSTALLED);
+    return all;
+}
+
+// The module's entry point, loaded once per process (never unloaded: OpenImageIO keeps
+// threads and static state). A failure to load is not remembered, so every save that needs the
+// module says why it cannot have it.
+GzImageOiioWrite oiioModule(const std::string& path, const std::string& ext) {
+    static std::mutex mutex;
+    static GzImageOiioWrite entry = nullptr;
+    const std::lock_guard<std::mutex> lock(mutex);
+    if (entry) return entry;
+    const std::string what =
+        path + ": cannot write " + (ext.empty() ? "files without an extension" : ext + " files") +
+        ": Gz writes them with OpenImageIO, through its module " + kModuleName + ", ";
+    const std::string module = oiioModulePath();
+    if (module.empty()) {
+        std::string looked;
+        for (const fs::path& p : moduleCandidates())
+            looked += (looked.empty() ? "" : ", ") + p.string();
+        throw Error(what + "which was not found (looked for " + looked +
+                    "; point GZ_OIIO_MODULE at it)");
+    }
+    if (!isFile(module)) throw Error(what + "but GZ_OIIO_MODULE " + module + " is not a file");
+    void* handle = ::dlopen(module.c_str(), RTLD_NOW | RTLD_LOCAL);
+    if (!handle) {
+        const char* why = ::dlerror();
+        throw Error(what + "which cannot be loaded from " + module + " (" +
+                    (why ? why : "dlopen failed") + ")");
+    }
+    void* symbol = ::dlsym(handle, GZ_IMAGE_OIIO_ENTRY);
+    if (!symbol) {
+        ::dlclose(handle);
+        throw Error(what + "but " + module + " has no " + GZ_IMAGE_OIIO_ENTRY);
+    }
+    entry = reinterpret_cast<GzImageOiioWrite>(symbol);
+    return entry;
+}
+
+int appendTo(void* context, const void* data, size_t size) {
+    auto* out = static_cast<std::vector<unsigned char>*>(context);
+    const auto* bytes = static_cast<const unsigned char*>(data);
+    try {
+        out->insert(out->end(), bytes, bytes + size);
+        return 1;
+    } catch (const std::bad_alloc&) {
+        return 0;
+    }
+}
+
 } // namespace
 
-void Image::save(const std::string& path) const {
-    namespace fs = std::filesystem;
+std::string oiioModulePath() {
+    if (const char* env = std::getenv("GZ_OIIO_MODULE"); env && *env) return env;
+    for (const fs::path& p : moduleCandidates())
+        if (isFile(p)) return p.string();
+    return "";
+}
+
+void saveImage(const Image& image, const std::string& path, ImageWriter writer) {
     const fs::path target(path);
-    if (width() <= 0 || height() <= 0) throw Error(path + ": cannot save an empty image");
-    auto out = OIIO::ImageOutput::create(path);
-    if (!out) throw Error(path + ": no image format for this extension (" + OIIO::geterror() + ")");
+    if (image.width() <= 0 || image.height() <= 0)
+        throw Error(path + ": cannot save an empty image");
+    const std::string ext = lowerExtension(target);
+    const BuiltinFormat* builtin = writer == ImageWriter::Auto ? builtinFormat(ext) : nullptr;
+    // Without a built-in encoder, the module must be there before anything is written.
+    const GzImageOiioWrite oiioWrite = builtin ? nullptr : oiioModule(path, ext);
 
-    // Float formats keep the unclamped values; the others store toRgba8() (linear).
-    const bool asFloat = isFloatFormat(lowerExtension(target));
-    const int channels = out->supports("alpha") ? 4 : 3;
-    OIIO::ImageSpec spec(width(), height(), channels,
-                         asFloat ? OIIO::TypeDesc::FLOAT : OIIO::TypeDesc::UINT8);
-    if (channels == 4) {
-        spec.alpha_channel = 3;
-        // Gz colors are not premultiplied: without this, PNG output divides them by alpha.
-        spec.attribute("oiio:UnassociatedAlpha", 1);
-    }
-
-    const size_t pixels = size_t(width()) * height();
-    std::vector<float> floats;
-    std::vector<uint8_t> bytes;
-    if (asFloat) {
-        floats.resize(pixels * channels);
-        for (size_t i = 0; i < pixels; ++i)
-            for (int c = 0; c < channels; ++c) floats[i * channels + c] = data()[i * 4 + c];
-    } else {
-        const std::vector<uint8_t> rgba = toRgba8();
-        bytes.resize(pixels * channels);
-        for (size_t i = 0; i < pixels; ++i)
-            for (int c = 0; c < channels; ++c) bytes[i * channels + c] = rgba[i * 4 + c];
-    }
-
-    // Encode into memory where the format allows it (every common one does), then write the
-    // bytes ourselves, each call checked: some OpenImageIO writers do not report a short write.
     // The file goes beside the target under a temporary name and is renamed over it, so a
     // failure never leaves a half-written or clobbered file at `path`.
+    std::string tmpName = ".";
+    tmpName += target.filename().string();
+    tmpName += ".tmp" + std::to_string(getpid());
+    tmpName += target.extension().string();
     fs::path tmp = target;
-    tmp.replace_filename("." + target.filename().string() + ".tmp" + std::to_string(getpid()) +
-                         target.extension().string());
+    tmp.replace_filename(tmpName);
     auto fail = [&](const std::string& why) {
         std::error_code ec;
         fs::remove(tmp, ec);
         throw Error(path + ": " + why);
     };
+
+    // Float formats keep the unclamped values; the others store toRgba8() (linear).
     std::vector<unsigned char> encoded;
-    OIIO::Filesystem::IOVecOutput memory(encoded);
-    const bool inMemory = out->supports("ioproxy") && out->set_ioproxy(&memory);
-    if (!out->open(tmp.string(), spec)) fail("cannot write (" + out->geterror() + ")");
-    const bool ok = asFloat ? out->write_image(OIIO::TypeDesc::FLOAT, floats.data())
-                            : out->write_image(OIIO::TypeDesc::UINT8, bytes.data());
-    if (!ok) fail("write failed (" + out->geterror() + ")");
-    if (!out->close()) fail("write failed (" + out->geterror() + ")");
+    bool inMemory = true;
+    if (builtin) {
+        const std::vector<uint8_t> rgba = image.toRgba8();
+        try {
+            encoded = builtin->encode(image.width(), image.height(), rgba.data());
+        } catch (const Error& e) {
+            throw Error(path + ": " + e.what());
+        }
+    } else {
+        const bool asFloat = isFloatFormat(ext);
+        const std::vector<uint8_t> rgba = asFloat ? std::vector<uint8_t>() : image.toRgba8();
+        char why[1024] = "";
+        int memory = 0;
+        const int result = oiioWrite(
+            GZ_IMAGE_OIIO_VERSION, path.c_str(), tmp.c_str(), image.width(), image.height(),
+            asFloat ? image.data().data() : nullptr, asFloat ? nullptr : rgba.data(), appendTo,
+            &encoded, &memory, why, sizeof why);
+        if (result == GZ_IMAGE_OIIO_NO_FORMAT)
+            fail(std::string("no image format for this extension (") + why + ")");
+        if (result == GZ_IMAGE_OIIO_VERSION_MISMATCH)
+            fail("cannot use the OpenImageIO module " + oiioModulePath() + " (" + why + ")");
+        if (result != GZ_IMAGE_OIIO_OK) fail(why);
+        inMemory = memory != 0;
+    }
     if (inMemory) writeWhole(tmp, encoded, fail);
     std::error_code ec;
     fs::rename(tmp, target, ec);
     if (ec) fail("cannot rename the written file into place (" + ec.message() + ")");
+}
+
+} // namespace io
+
+void Image::save(const std::string& path) const {
+    io::saveImage(*this, path, io::ImageWriter::Auto);
 }
 
 } // namespace gz

@@ -27,15 +27,17 @@ add_executable(gz_consumer main.cpp)
 target_compile_options(gz_consumer PRIVATE -Wall -Wextra)
 target_link_libraries(gz_consumer PRIVATE Gz::engine)
 
-# The I/O component, asked for explicitly: OpenImageIO (through pkg-config) and assimp must be
+# The I/O component, asked for explicitly: its link dependencies (libpng, libjpeg, zlib) must be
 # found by the package for Gz::io, and gz::Image::save must link.
-option(GZ_CONSUMER_IO "Also check Gz::io (needs OpenImageIO and assimp)" ON)
+option(GZ_CONSUMER_IO "Also check Gz::io (needs libpng, libjpeg, zlib; runs OpenImageIO, assimp)" ON)
 if(GZ_CONSUMER_IO)
     find_package(Gz 0.2 REQUIRED COMPONENTS io)
     add_executable(gz_consumer_io main.cpp)
-    # loadMesh runs the package's mesh importer, an imported executable target.
+    # loadMesh runs the package's mesh importer, an imported executable target; Image::save
+    # loads the package's OpenImageIO module, an imported module target, for an EXR.
     target_compile_definitions(gz_consumer_io PRIVATE GZ_CONSUMER_IO=1
-        GZ_CONSUMER_IMPORTER="$<TARGET_FILE:Gz::import>")
+        GZ_CONSUMER_IMPORTER="$<TARGET_FILE:Gz::import>"
+        GZ_CONSUMER_OIIO_MODULE="$<TARGET_FILE:Gz::image_oiio>")
     target_compile_options(gz_consumer_io PRIVATE -Wall -Wextra)
     target_link_libraries(gz_consumer_io PRIVATE Gz::io)
 endif()

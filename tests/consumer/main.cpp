@@ -4,7 +4,8 @@
 //    lighting equation, a batch that is not a multiple of 8 (Simd bit-identical to Scalar), and
 //    an error thrown across the library boundary.
 // 2. gz::Gz (the facade): a lit half-screen triangle, its coverage and its color.
-// Built as gz_consumer_io (links Gz::io), it also saves the frame with gz::Image::save.
+// Built as gz_consumer_io (links Gz::io), it also saves the frame with gz::Image::save (PNG and
+// EXR) and loads a mesh with gz::io::loadMesh.
 // Exits 1 on the first wrong value, naming it.
 #include <gz/gz.h>
 #include <gz/shade.h>
@@ -19,6 +20,7 @@
 #include <filesystem>
 #include <fstream>
 #include <initializer_list>
+#include <string>
 #include <vector>
 
 namespace {
@@ -175,17 +177,25 @@ void facade(const char* savePath) {
     check(simd.data() == scalar.data(), "facade: Simd and Scalar images identical");
 
 #ifdef GZ_CONSUMER_IO
-    // Gz::io: the frame written through OpenImageIO.
+    // Gz::io: the frame written as a PNG (Gz's own encoder) and as an EXR (OpenImageIO, in the
+    // package's module). This program is not installed beside the module (<prefix>/lib/gz), so
+    // it is told where that is (CMakeLists.txt passes $<TARGET_FILE:Gz::image_oiio>).
+    setenv("GZ_OIIO_MODULE", GZ_CONSUMER_OIIO_MODULE, 0);
     const std::filesystem::path path =
         savePath ? savePath : std::filesystem::temp_directory_path() / "gz_consumer_triangle.png";
-    std::filesystem::remove(path);
-    simd.save(path.string());
-    check(std::filesystem::exists(path) && std::filesystem::file_size(path) > 0,
-          "Image::save wrote a non-empty PNG");
-    std::printf(
-        "gz_consumer: saved %s (%ju bytes)\n", path.c_str(),
-        std::uintmax_t(std::filesystem::exists(path) ? std::filesystem::file_size(path) : 0));
-    std::filesystem::remove(path);
+    std::filesystem::path exr = path;
+    exr.replace_extension(".exr");
+    for (const std::filesystem::path& p : {path, exr}) {
+        std::filesystem::remove(p);
+        simd.save(p.string());
+        std::string head(4, '\0');
+        std::ifstream(p, std::ios::binary).read(head.data(), 4);
+        check(head == (p == exr ? std::string("\x76\x2f\x31\x01") : std::string("\x89PNG")),
+              p == exr ? "Image::save wrote an OpenEXR file" : "Image::save wrote a PNG");
+        std::printf("gz_consumer: saved %s (%ju bytes)\n", p.c_str(),
+                    std::uintmax_t(std::filesystem::exists(p) ? std::filesystem::file_size(p) : 0));
+        std::filesystem::remove(p);
+    }
 #else
     (void)savePath;
 #endif
@@ -227,7 +237,8 @@ void meshImport() {
 
 } // namespace
 
-// gz_consumer_io [PNG]: where to write the test image (default: in the temporary directory).
+// gz_consumer_io [PNG]: where to write the test image (default: in the temporary directory); the
+// EXR goes beside it.
 int main(int argc, char** argv) {
     try {
         embedding();

@@ -23,11 +23,17 @@ class Image {
     // and rounded to the nearest of 0..255 (linear, no sRGB curve, as OpenGL writes it).
     std::vector<uint8_t> toRgba8() const;
 
-    // Writes the image with OpenImageIO, format by extension (png, bmp, tif, ppm, exr, ...).
-    // 8-bit formats get toRgba8(); EXR keeps the unclamped floats. The file is written to a
-    // temporary beside `path` and renamed over it, so a failed save never leaves a half-written
-    // or clobbered file. Throws gz::Error naming the path on failure.
-    // Defined in the Gz::io library (the only part of Gz that links OpenImageIO).
+    // Writes the image, format by extension (png, bmp, tga, jpg, ppm, tif, exr, ...: every
+    // format OpenImageIO writes). 8-bit formats get toRgba8(); EXR and HDR keep the unclamped
+    // floats. The file is written to a temporary beside `path` and renamed over it, so a failed
+    // save never leaves a half-written or clobbered file. Throws gz::Error naming the path on
+    // failure. Defined in the Gz::io library.
+    // PNG, BMP, TGA, JPEG and PPM are encoded by Gz itself (as OpenImageIO 2.4 encodes them);
+    // the other formats by OpenImageIO, in the gz_image_oiio module that the first such save
+    // loads: $GZ_OIIO_MODULE, else gz_image_oiio.so in the running program's folder, else
+    // ../<libdir>/gz/ from there (as `cmake --install` lays it out beside bin/), else where Gz was
+    // configured to be installed. Without the module those saves fail with a gz::Error that
+    // names the file, the format and where the module was looked for.
     void save(const std::string& path) const;
 
   private:

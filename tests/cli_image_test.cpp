@@ -1,0 +1,184 @@
+// cli_image_test.cpp — what gzrender loads to write images: the common 8-bit formats without
+// OpenImageIO (or assimp), the others through the gz_image_oiio module, found beside the
+// program or in an installed layout; a missing module is a one-line error that names the file
+// and the format.
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <vector>
+
+#include <sys/wait.h>
+#include <unistd.h>
+
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string readAll(const fs::path& p) {
+    std::ifstream in(p, std::ios::binary);
+    return {std::istreambuf_iterator<char>(in), {}};
+}
+
+void write(const fs::path& p, const std::string& text) {
+    fs::create_directories(p.parent_path());
+    std::ofstream(p, std::ios::binary) << text;
+}
+
+std::string quote(const std::string& s) {
+    std::string q = "'";
+    for (const char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
+    return q + "'";
+}
+
+const std::string kTriangle = "1\n"
+                              "-1 -1 0  0 0 1  1 0 0 1\n"
+                              " 1 -1 0  0 0 1  0 1 0 1\n"
+                              " 0  1 0  0 0 1  0 0 1 1\n";
+
+const std::string kFrame = "initFrameSize 32 16\n"
+                           "orthographic -1 1 -1 1 -1 1\n"
+                           "clear\n"
+                           "draw tri.tris\n";
+
+const std::vector<std::string> kBuiltin = {"a.png", "a.bmp", "a.tga", "a.jpg", "a.ppm"};
+
+struct Result {
+    int code = -1;
+    std::string err;
+};
+
+class CliImages : public ::testing::Test {
+  protected:
+    void SetUp() override {
+        dir_ = fs::temp_directory_path() /
+               ("gz_cli_images_" + std::to_string(::getpid()) + "_" +
+                ::testing::UnitTest::GetInstance()->current_test_info()->name());
+        fs::remove_all(dir_);
+        fs::create_directories(dir_);
+        write(dir_ / "tri.tris", kTriangle);
+    }
+    void TearDown() override { fs::remove_all(dir_); }
+
+    // Runs `program` on a script of kFrame and one save per name, in an environment without
+    // GZ_OIIO_MODULE plus `env` ("NAME=value ..."); stderr is kept.
+    Result render(const std::vector<std::string>& saves, const std::string& env = "",
+                  const std::string& program = GZRENDER_PATH) const {
+        std::string text = kFrame;
+        for (const std::string& s : saves) text += "save " + s + "\n";
+        write(dir_ / "s.scene", text);
+        const fs::path err = dir_ / "stderr.txt";
+        const std::string cmd = "env -u GZ_OIIO_MODULE " + env + " " + quote(program) + " " +
+                                quote((dir_ / "s.scene").string()) + " --quiet 2>" +
+                                quote(err.string());
+        const int status = std::system(cmd.c_str());
+        Result r;
+        r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+        r.err = readAll(err);
+        fs::remove(err);
+        return r;
+    }
+
+    fs::path dir_;
+};
+
+bool mentions(const std::string& text, const std::string& what) {
+    return text.find(what) != std::string::npos;
+}
+
+TEST_F(CliImages, CommonFormatsLoadNeitherOpenImageIONorAssimp) {
+    // The dynamic loader lists every object it loads (LD_DEBUG=files), dlopen()ed ones too.
+    const Result r = render(kBuiltin, "LD_DEBUG=files");
+    ASSERT_EQ(r.code, 0) << r.err;
+    for (const std::string& name : kBuiltin) EXPECT_GT(fs::file_size(dir_ / name), 0u) << name;
+    EXPECT_TRUE(mentions(r.err, "file=libc.so")) << "LD_DEBUG printed nothing: " << r.err;
+    EXPECT_FALSE(mentions(r.err, "OpenImageIO")) << r.err;
+    EXPECT_FALSE(mentions(r.err, "assimp")) << r.err;
+    EXPECT_FALSE(mentions(r.err, "gz_image_oiio")) << r.err;
+
+    // They do not even look for the module.
+    const Result without = render(kBuiltin, "GZ_OIIO_MODULE=" + quote((dir_ / "none.so").string()));
+    EXPECT_EQ(without.code, 0) << without.err;
+}
+
+TEST_F(CliImages, OtherFormatsLoadTheModule) {
+    // The control for the test above: the same run saving an EXR loads the module (found next
+    // to gzrender) and OpenImageIO.
+    const Result r = render({"a.exr"}, "LD_DEBUG=files");
+    ASSERT_EQ(r.code, 0) << r.err;
+    EXPECT_GT(fs::file_size(dir_ / "a.exr"), 0u);
+    EXPECT_TRUE(mentions(r.err, "gz_image_oiio")) << r.err;
+    EXPECT_TRUE(mentions(r.err, "libOpenImageIO")) << r.err;
+}
+
+TEST_F(CliImages, TheEnvironmentVariableNamesTheModule) {
+    fs::create_directories(dir_ / "elsewhere");
+    fs::copy_file(GZ_OIIO_MODULE_PATH, dir_ / "elsewhere/m.so");
+    const Result r =
+        render({"a.tif"}, "GZ_OIIO_MODULE=" + quote((dir_ / "elsewhere/m.so").string()));
+    EXPECT_EQ(r.code, 0) << r.err;
+    EXPECT_GT(fs::file_size(dir_ / "a.tif"), 0u);
+}
+
+TEST_F(CliImages, AMissingModuleIsAOneLineErrorAndLeavesTheFile) {
+    write(dir_ / "a.tif", "an older file\n");
+    const std::string script = (dir_ / "s.scene").string();
+    const std::string target = (dir_ / "a.tif").string();
+    struct Case {
+        std::string module, says;
+    };
+    write(dir_ / "not_a_library.so", "text\n");
+    const std::vector<Case> cases = {
+        {(dir_ / "none.so").string(), "is not a file"},
+        {(dir_ / "not_a_library.so").string(), "which cannot be loaded from"},
+    };
+    for (const Case& c : cases) {
+        SCOPED_TRACE(c.module);
+        const Result r = render({"a.tif"}, "GZ_OIIO_MODULE=" + quote(c.module));
+        EXPECT_EQ(r.code, 1) << r.err;
+        // "<script>:5: <out>/a.tif: cannot write .tif files: Gz writes them with OpenImageIO,
+        // through its module gz_image_oiio.so, ..."
+        EXPECT_EQ(r.err.rfind(script + ":5: " + target + ": cannot write .tif files:", 0), 0u)
+            << r.err;
+        EXPECT_TRUE(mentions(r.err, c.module)) << r.err;
+        EXPECT_TRUE(mentions(r.err, c.says)) << r.err;
+        EXPECT_EQ(r.err.find('\n'), r.err.size() - 1) << "one line: " << r.err;
+        EXPECT_EQ(readAll(dir_ / "a.tif"), "an older file\n");
+    }
+}
+
+TEST_F(CliImages, NoModuleAnywhereIsAOneLineErrorSayingWhereItLooked) {
+    // gzrender copied where no module is beside it or in ../<libdir>/gz.
+    if (fs::exists(GZ_OIIO_MODULE_INSTALLED))
+        GTEST_SKIP() << "a module is installed in the configured prefix";
+    fs::create_directories(dir_ / "bin");
+    fs::copy_file(GZRENDER_PATH, dir_ / "bin/gzrender");
+    write(dir_ / "a.exr", "an older file\n");
+    const Result r = render({"a.exr"}, "", (dir_ / "bin/gzrender").string());
+    EXPECT_EQ(r.code, 1);
+    EXPECT_TRUE(mentions(r.err, (dir_ / "a.exr").string() + ": cannot write .exr files:")) << r.err;
+    EXPECT_TRUE(mentions(r.err, "which was not found (looked for " +
+                                    (dir_ / "bin" / GZ_OIIO_MODULE_NAME).string() + ", "))
+        << r.err;
+    EXPECT_TRUE(mentions(r.err, "GZ_OIIO_MODULE")) << r.err;
+    EXPECT_EQ(r.err.find('\n'), r.err.size() - 1) << "one line: " << r.err;
+    EXPECT_EQ(readAll(dir_ / "a.exr"), "an older file\n");
+}
+
+TEST_F(CliImages, TheModuleIsFoundInAnInstalledLayout) {
+    // PREFIX/bin/gzrender finds PREFIX/<libdir>/gz/gz_image_oiio.so (not next to it).
+    const fs::path prefix = dir_ / "prefix";
+    const fs::path module = prefix / GZ_OIIO_MODULE_RELATIVE;
+    fs::create_directories(prefix / "bin");
+    fs::create_directories(module.parent_path());
+    fs::copy_file(GZRENDER_PATH, prefix / "bin/gzrender");
+    fs::copy_file(GZ_OIIO_MODULE_PATH, module);
+    const Result r = render({"a.exr"}, "LD_DEBUG=files", (prefix / "bin/gzrender").string());
+    ASSERT_EQ(r.code, 0) << r.err;
+    EXPECT_GT(fs::file_size(dir_ / "a.exr"), 0u);
+    EXPECT_TRUE(mentions(r.err, "file=" + module.lexically_normal().string())) << r.err;
+}
+
+} // namespace
