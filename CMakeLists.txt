@@ -191,8 +191,9 @@ if(GZ_BUILD_BENCH)
     endif()
 endif()
 
-# --- Install: static libraries, public headers, CMake package ----------------------------------
-# `cmake --install build --prefix P`, then in another project:
+# --- Install: gzrender, static libraries, public headers, CMake package -------------------------
+# `cmake --install build --prefix P` installs P/bin/gzrender, which finds P/libexec/gz/gz_import
+# and P/<libdir>/gz/gz_image_oiio.so from its own folder; then in another project:
 #     find_package(Gz REQUIRED)                   # Gz::engine (and Gz::io if its deps are found)
 #     find_package(Gz REQUIRED COMPONENTS io)     # Gz::io required
 # Two export sets, so that a Gz::engine user needs none of the I/O libraries installed:
@@ -208,6 +209,7 @@ install(TARGETS gz_import EXPORT GzIoTargets
     RUNTIME DESTINATION ${CMAKE_INSTALL_LIBEXECDIR}/gz)
 install(TARGETS gz_image_oiio EXPORT GzIoTargets
     LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}/gz)
+install(TARGETS gzrender RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(DIRECTORY engine/include/gz DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}
     FILES_MATCHING PATTERN "*.h")
 install(EXPORT GzTargets NAMESPACE Gz:: DESTINATION ${GZ_INSTALL_CMAKEDIR})
