@@ -13,10 +13,8 @@
 
 #include <algorithm>
 #include <array>
-#include <cctype>
 #include <cmath>
 #include <cstring>
-#include <filesystem>
 #include <new>
 #include <numeric>
 #include <optional>
@@ -26,12 +24,6 @@
 #include <glm/geometric.hpp>
 
 namespace gz::io {
-
-std::string lowerExtension(const std::string& path) {
-    std::string ext = std::filesystem::path(path).extension().string();
-    for (char& c : ext) c = char(std::tolower(static_cast<unsigned char>(c)));
-    return ext;
-}
 
 namespace {
 
@@ -315,10 +307,6 @@ uint64_t facesOutOfRange(const std::string& path, const aiScene& scene, unsigned
 }
 
 } // namespace
-
-bool assimpReadsExtension(const std::string& ext) {
-    return Assimp::Importer().IsExtensionSupported(ext);
-}
 
 importer::Imported importWithAssimp(const std::string& path, const glm::vec4& defaultColor) {
     ImportLog log;
