@@ -231,14 +231,15 @@ TEST_F(Cli, RendersAndPrintsStats) {
         EXPECT_FALSE(stats.back().empty()) << "not a flat JSON object: " << line;
     }
     ASSERT_EQ(stats.size(), 2u) << r.out;
-    for (const char* key : {"image", "width", "height", "triangles", "fragments", "lit", "backend",
-                            "threads", "ms_best", "ms_median"}) {
+    for (const char* key : {"image", "width", "height", "triangles", "points", "fragments", "lit",
+                            "backend", "threads", "ms_best", "ms_median"}) {
         EXPECT_EQ(stats[0].count(key), 1u) << key;
     }
     EXPECT_EQ(stats[0]["image"], (out / "a.png").string());
     EXPECT_EQ(stats[0]["width"], "32");
     EXPECT_EQ(stats[0]["height"], "16");
     EXPECT_EQ(stats[0]["triangles"], "1");
+    EXPECT_EQ(stats[0]["points"], "0");
     EXPECT_GT(std::stoull(stats[0]["fragments"]), 0u);
     EXPECT_EQ(stats[0]["lit"], "0"); // no lighting
     EXPECT_EQ(stats[0]["backend"], "scalar");
@@ -420,6 +421,28 @@ TEST_F(CliModels, ColorsFromTheFileOrTheColorCommand) {
     ASSERT_EQ(r.code, 0) << r.err;
     EXPECT_EQ(ppmPixel(dir_ / "stl.ppm", 16, 8), (std::array<int, 3>{255, 128, 0}));
     EXPECT_EQ(ppmPixel(dir_ / "ply.ppm", 16, 11), (std::array<int, 3>{0, 0, 255}));
+}
+
+// A PLY of vertices and no faces draws as points: each one lights the pixel its window
+// position falls in, with the file's color, and --stats counts points, not triangles.
+TEST_F(Cli, APointCloudDrawsAsPoints) {
+    const std::string s = script(
+        "p.scene", "initFrameSize 4 4\n"
+                   "orthographic -0.5 3.5 -0.5 3.5 -2 2\n" // object (x, y) -> pixel (x, 3 - y)
+                   "clear\n"
+                   "draw " GZ_TEST_DATA_DIR "/meshes/points_colors.ply\n"
+                   "save p.ppm\n");
+    const Result r = run({s, "--stats"});
+    ASSERT_EQ(r.code, 0) << r.err;
+    const auto stats = parseFlatJson(r.out.substr(0, r.out.find('\n')));
+    EXPECT_EQ(stats.at("points"), "4");
+    EXPECT_EQ(stats.at("triangles"), "0");
+    EXPECT_EQ(stats.at("fragments"), "4");
+    EXPECT_EQ(ppmPixel(dir_ / "p.ppm", 0, 3), (std::array<int, 3>{255, 0, 0}));     // (0, 0, 0)
+    EXPECT_EQ(ppmPixel(dir_ / "p.ppm", 1, 3), (std::array<int, 3>{0, 255, 0}));     // (1, 0, 0)
+    EXPECT_EQ(ppmPixel(dir_ / "p.ppm", 0, 2), (std::array<int, 3>{0, 0, 255}));     // (0, 1, 0)
+    EXPECT_EQ(ppmPixel(dir_ / "p.ppm", 1, 2), (std::array<int, 3>{255, 255, 255})); // (1, 1, 1)
+    EXPECT_EQ(ppmPixel(dir_ / "p.ppm", 2, 2), (std::array<int, 3>{0, 0, 0}));
 }
 
 TEST_F(CliModels, IndexedMeshWithMaterials) {

@@ -149,11 +149,12 @@ Cli parseArgs(int argc, char** argv) {
 
 void printStats(const gz::script::SaveReport& r, const char* backend, int threads) {
     std::printf(
-        "{\"image\":%s,\"width\":%d,\"height\":%d,\"triangles\":%llu,\"fragments\":%llu,"
+        "{\"image\":%s,\"width\":%d,\"height\":%d,\"triangles\":%llu,\"points\":%llu,"
+        "\"fragments\":%llu,"
         "\"lit\":%llu,\"backend\":\"%s\",\"threads\":%d,\"ms_best\":%.3f,\"ms_median\":%.3f}\n",
         gz::jsonString(r.image).c_str(), r.width, r.height, (unsigned long long)r.triangles,
-        (unsigned long long)r.fragments, (unsigned long long)r.lit, backend, threads, r.msBest,
-        r.msMedian);
+        (unsigned long long)r.points, (unsigned long long)r.fragments, (unsigned long long)r.lit,
+        backend, threads, r.msBest, r.msMedian);
     std::fflush(stdout);
 }
 

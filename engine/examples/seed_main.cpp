@@ -4,7 +4,7 @@
 // teapot with a red, a green and a blue light, and writes the seed's four images: Gouraud and
 // Phong shading, each from two views. The same scene as data/seed.scene, so
 // `gz_seed_example data/teapot.tris DIR` and `gzrender data/seed.scene --out-dir DIR` write the
-// same four files (tests/cli_test.cpp checks it bit for bit).
+// same four files (tests/seed_program_test.cpp checks it byte for byte).
 //
 // Usage: gz_seed_example [TRIS_FILE [OUT_DIR]]   (default: Tris.txt and the current folder)
 #include <gz/seed.h>

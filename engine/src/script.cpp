@@ -459,6 +459,7 @@ class Runner {
             report.width = image.width();
             report.height = image.height();
             report.triangles = stats.triangles;
+            report.points = stats.points;
             report.fragments = stats.fragments;
             report.lit = stats.lit;
             host_.save(image, report.image);

@@ -62,7 +62,7 @@ Script load(const std::string& path); // reads the file, then parse(); a missing
 struct SaveReport {
     std::string image; // the path written
     int width = 0, height = 0;
-    uint64_t triangles = 0, fragments = 0, lit = 0;
+    uint64_t triangles = 0, points = 0, fragments = 0, lit = 0;
     double msBest = 0, msMedian = 0; // over 1 + repeat renderings of the frame
 };
 

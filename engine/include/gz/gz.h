@@ -30,7 +30,8 @@
 //
 // Drawing is deferred: end() and drawMesh() run the vertex stage and triangle setup and bin the
 // triangles into 64x64 screen tiles; the tiles are shaded (in parallel, in submission order per
-// tile) when the frame is read (toImage), cleared, or when enough triangles are pending.
+// tile) when the frame is read (toImage), cleared, or by a draw once 2^17 set-up triangles are
+// pending (checked after each 2^17 triangles of the draw).
 #pragma once
 
 #include <gz/backend.h>
