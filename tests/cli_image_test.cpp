@@ -2,6 +2,8 @@
 // OpenImageIO (or assimp), the others through the gz_image_oiio module, found beside the
 // program or in an installed layout; a missing module is a one-line error that names the file
 // and the format.
+#include "cli_helpers.h"
+
 #include <gtest/gtest.h>
 
 #include <cstdlib>
@@ -17,47 +19,20 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::string readAll(const fs::path& p) {
-    std::ifstream in(p, std::ios::binary);
-    return {std::istreambuf_iterator<char>(in), {}};
-}
+using gzcli::quote;
+using gzcli::readAll;
+using gzcli::Result;
+using gzcli::write;
 
-void write(const fs::path& p, const std::string& text) {
-    fs::create_directories(p.parent_path());
-    std::ofstream(p, std::ios::binary) << text;
-}
-
-std::string quote(const std::string& s) {
-    std::string q = "'";
-    for (const char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
-    return q + "'";
-}
-
-const std::string kTriangle = "1\n"
-                              "-1 -1 0  0 0 1  1 0 0 1\n"
-                              " 1 -1 0  0 0 1  0 1 0 1\n"
-                              " 0  1 0  0 0 1  0 0 1 1\n";
-
-const std::string kFrame = "initFrameSize 32 16\n"
-                           "orthographic -1 1 -1 1 -1 1\n"
-                           "clear\n"
-                           "draw tri.tris\n";
+using gzcli::kFrame;
+using gzcli::kTriangle;
 
 const std::vector<std::string> kBuiltin = {"a.png", "a.bmp", "a.tga", "a.jpg", "a.ppm"};
-
-struct Result {
-    int code = -1;
-    std::string err;
-};
 
 class CliImages : public ::testing::Test {
   protected:
     void SetUp() override {
-        dir_ = fs::temp_directory_path() /
-               ("gz_cli_images_" + std::to_string(::getpid()) + "_" +
-                ::testing::UnitTest::GetInstance()->current_test_info()->name());
-        fs::remove_all(dir_);
-        fs::create_directories(dir_);
+        dir_ = gzcli::testFolder("gz_cli_images");
         write(dir_ / "tri.tris", kTriangle);
     }
     void TearDown() override { fs::remove_all(dir_); }
@@ -69,16 +44,9 @@ class CliImages : public ::testing::Test {
         std::string text = kFrame;
         for (const std::string& s : saves) text += "save " + s + "\n";
         write(dir_ / "s.scene", text);
-        const fs::path err = dir_ / "stderr.txt";
-        const std::string cmd = "env -u GZ_OIIO_MODULE " + env + " " + quote(program) + " " +
-                                quote((dir_ / "s.scene").string()) + " --quiet 2>" +
-                                quote(err.string());
-        const int status = std::system(cmd.c_str());
-        Result r;
-        r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-        r.err = readAll(err);
-        fs::remove(err);
-        return r;
+        return gzcli::runShell("env -u GZ_OIIO_MODULE " + env + " " + quote(program) + " " +
+                                   quote((dir_ / "s.scene").string()) + " --quiet",
+                               dir_);
     }
 
     fs::path dir_;

@@ -1,5 +1,7 @@
 // cli_test.cpp — the gzrender program: exit codes, one-line errors, no clobbered files, --stats.
 // Runs the binary named by the GZRENDER environment variable; skipped when it is not set.
+#include "cli_helpers.h"
+
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -22,43 +24,13 @@ namespace {
 
 namespace fs = std::filesystem;
 
-struct Result {
-    int code = -1;
-    std::string out, err;
-    std::vector<std::string> errLines() const {
-        std::vector<std::string> lines;
-        std::istringstream in(err);
-        for (std::string line; std::getline(in, line);) lines.push_back(line);
-        return lines;
-    }
-};
+using gzcli::quote;
+using gzcli::readAll;
+using gzcli::Result;
+using gzcli::write;
 
-std::string readAll(const fs::path& p) {
-    std::ifstream in(p, std::ios::binary);
-    return {std::istreambuf_iterator<char>(in), {}};
-}
-
-void write(const fs::path& p, const std::string& text) {
-    fs::create_directories(p.parent_path());
-    std::ofstream(p, std::ios::binary) << text;
-}
-
-std::string quote(const std::string& s) {
-    std::string q = "'";
-    for (const char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
-    return q + "'";
-}
-
-// One triangle covering the middle of a frame with orthographic -1 1 -1 1.
-const std::string kTriangle = "1\n"
-                              "-1 -1 0  0 0 1  1 0 0 1\n"
-                              " 1 -1 0  0 0 1  0 1 0 1\n"
-                              " 0  1 0  0 0 1  0 0 1 1\n";
-
-const std::string kFrame = "initFrameSize 32 16\n"
-                           "orthographic -1 1 -1 1 -1 1\n"
-                           "clear\n"
-                           "draw tri.tris\n";
+using gzcli::kFrame;
+using gzcli::kTriangle;
 
 // A flat JSON object of strings and numbers, as --stats prints; empty on any syntax error.
 std::map<std::string, std::string> parseFlatJson(const std::string& s) {
@@ -118,43 +90,12 @@ bool cpuRuns(const std::string& isa) {
                              : true;
 }
 
-class Cli : public ::testing::Test {
+class Cli : public gzcli::GzrenderTest {
   protected:
+    Cli() : GzrenderTest("gz_cli") {}
     void SetUp() override {
-        // The build passes the gzrender it built; GZRENDER overrides it.
-        const char* bin = std::getenv("GZRENDER");
-        binary_ = bin && *bin ? bin : GZRENDER_PATH;
-        ASSERT_TRUE(fs::exists(binary_)) << binary_ << " not found";
-        dir_ = fs::temp_directory_path() /
-               ("gz_cli_" + std::to_string(::getpid()) + "_" +
-                ::testing::UnitTest::GetInstance()->current_test_info()->name());
-        fs::remove_all(dir_);
-        fs::create_directories(dir_);
-        write(dir_ / "tri.tris", kTriangle);
-    }
-    void TearDown() override {
-        if (!dir_.empty()) fs::remove_all(dir_);
-    }
-
-    Result run(const std::vector<std::string>& args) const {
-        std::string cmd = quote(binary_);
-        for (const std::string& a : args) cmd += " " + quote(a);
-        const fs::path out = dir_ / "stdout.txt", err = dir_ / "stderr.txt";
-        cmd += " >" + quote(out.string()) + " 2>" + quote(err.string());
-        const int status = std::system(cmd.c_str());
-        Result r;
-        r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-        r.out = readAll(out);
-        r.err = readAll(err);
-        fs::remove(out);
-        fs::remove(err);
-        return r;
-    }
-
-    // A script in the test folder; returns its path.
-    std::string script(const std::string& name, const std::string& text) const {
-        write(dir_ / name, text);
-        return (dir_ / name).string();
+        GzrenderTest::SetUp();
+        if (!IsSkipped() && !HasFatalFailure()) write(dir_ / "tri.tris", kTriangle);
     }
 
     // Expects exit 1 with exactly one stderr line that starts with `where` and holds `what`.
@@ -175,9 +116,6 @@ class Cli : public ::testing::Test {
         std::sort(names.begin(), names.end());
         return names;
     }
-
-    std::string binary_;
-    fs::path dir_;
 };
 
 TEST_F(Cli, HelpExitsZero) {

@@ -1,6 +1,8 @@
 // cli_warnings_test.cpp — gzrender tells what a mesh import dropped or changed: one stderr line
 // per kind, "warning: PATH: N things ... (why)", PATH as loadMesh got it (the script's `draw`
 // path resolved against the script's folder), --quiet or not, once per file.
+#include "cli_helpers.h"
+
 #include <gtest/gtest.h>
 
 #include <cstdlib>
@@ -20,26 +22,10 @@ namespace fs = std::filesystem;
 const fs::path kMeshes = fs::path(GZ_TEST_DATA_DIR) / "meshes";
 const fs::path kModels = "/usr/share/assimp/models"; // Debian's assimp-testmodels
 
-std::string readAll(const fs::path& p) {
-    std::ifstream in(p, std::ios::binary);
-    return {std::istreambuf_iterator<char>(in), {}};
-}
-
-void write(const fs::path& p, const std::string& text) {
-    fs::create_directories(p.parent_path());
-    std::ofstream(p, std::ios::binary) << text;
-}
-
-std::string quote(const std::string& s) {
-    std::string q = "'";
-    for (const char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
-    return q + "'";
-}
-
-struct Result {
-    int code = -1;
-    std::string out, err;
-};
+using gzcli::quote;
+using gzcli::readAll;
+using gzcli::Result;
+using gzcli::write;
 
 // What mixed_primitives.obj (tests/data/meshes, see its comment) warns of, after "PATH: ".
 const std::vector<std::string> kMixedWarnings = {
@@ -52,45 +38,13 @@ std::string warningLines(const std::string& path, const std::vector<std::string>
     return lines;
 }
 
-class CliWarnings : public ::testing::Test {
+class CliWarnings : public gzcli::GzrenderTest {
   protected:
+    CliWarnings() : GzrenderTest("gz_cli_warn") {}
     void SetUp() override {
-        const char* bin = std::getenv("GZRENDER");
-        binary_ = bin && *bin ? bin : GZRENDER_PATH;
-        ASSERT_TRUE(fs::exists(binary_)) << binary_ << " not found";
-        dir_ = fs::temp_directory_path() /
-               ("gz_cli_warn_" + std::to_string(::getpid()) + "_" +
-                ::testing::UnitTest::GetInstance()->current_test_info()->name());
-        fs::remove_all(dir_);
-        fs::create_directories(dir_);
-        fs::copy_file(kMeshes / "mixed_primitives.obj", dir_ / "mixed.obj");
+        GzrenderTest::SetUp();
+        if (!HasFatalFailure()) fs::copy_file(kMeshes / "mixed_primitives.obj", dir_ / "mixed.obj");
     }
-    void TearDown() override {
-        if (!dir_.empty()) fs::remove_all(dir_);
-    }
-
-    Result run(const std::vector<std::string>& args) const {
-        std::string cmd = quote(binary_);
-        for (const std::string& a : args) cmd += " " + quote(a);
-        const fs::path out = dir_ / "stdout.txt", err = dir_ / "stderr.txt";
-        cmd += " >" + quote(out.string()) + " 2>" + quote(err.string());
-        const int status = std::system(cmd.c_str());
-        Result r;
-        r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-        r.out = readAll(out);
-        r.err = readAll(err);
-        fs::remove(out);
-        fs::remove(err);
-        return r;
-    }
-
-    std::string script(const std::string& name, const std::string& text) const {
-        write(dir_ / name, text);
-        return (dir_ / name).string();
-    }
-
-    std::string binary_;
-    fs::path dir_;
 };
 
 const std::string kFrame = "initFrameSize 16 16\northographic -2 2 -2 2 -2 2\nclear\n";
