@@ -53,9 +53,9 @@ endif()
 # --- Kernels: one source, built once per ISA level ----------------------------------------------
 # Each kernels_<isa>.cpp includes the lane vocabulary and the kernel templates inside namespace
 # gz::<isa>, so no inline function built with -mavx2 can be merged with its baseline twin.
-add_library(gz_kernels_avx2 OBJECT engine/src/kernels_avx2.cpp)
-add_library(gz_kernels_sse2 OBJECT engine/src/kernels_sse2.cpp)
-add_library(gz_kernels_avx512 OBJECT engine/src/kernels_avx512.cpp)
+add_library(gz_kernels_avx2 OBJECT engine/src/pipeline/kernels_avx2.cpp)
+add_library(gz_kernels_sse2 OBJECT engine/src/pipeline/kernels_sse2.cpp)
+add_library(gz_kernels_avx512 OBJECT engine/src/pipeline/kernels_avx512.cpp)
 foreach(k gz_kernels_avx2 gz_kernels_sse2 gz_kernels_avx512)
     target_include_directories(${k} PRIVATE ${PROJECT_SOURCE_DIR} engine/include engine/src)
     target_link_libraries(${k} PRIVATE gz_options xsimd)
@@ -76,14 +76,16 @@ endif()
 # --- The engine (no image or mesh-file I/O: unit tests link only this) -------------------------
 add_library(gz_engine STATIC
     simd/cpu.cpp
-    engine/src/dispatch.cpp
-    engine/src/embed.cpp
-    engine/src/frame.cpp
-    engine/src/gz.cpp
-    engine/src/image.cpp
-    engine/src/script.cpp
-    engine/src/setup.cpp
-    engine/src/tris.cpp
+    engine/src/api/embed.cpp
+    engine/src/api/gz.cpp
+    engine/src/api/image.cpp
+    engine/src/io/tris.cpp
+    engine/src/pipeline/bin.cpp
+    engine/src/pipeline/dispatch.cpp
+    engine/src/pipeline/draw.cpp
+    engine/src/pipeline/frame.cpp
+    engine/src/pipeline/setup.cpp
+    engine/src/script/script.cpp
     $<TARGET_OBJECTS:gz_kernels_avx2>
     $<TARGET_OBJECTS:gz_kernels_sse2>
     $<TARGET_OBJECTS:gz_kernels_avx512>)
@@ -123,7 +125,7 @@ find_package(assimp REQUIRED)
 
 # The module Image::save dlopen()s for the formats it does not encode itself (image_oiio.h).
 # Built next to the programs (bin/), where they find it; installed in <libdir>/gz.
-add_library(gz_image_oiio MODULE engine/src/image_oiio.cpp)
+add_library(gz_image_oiio MODULE engine/src/io/image_oiio.cpp)
 target_include_directories(gz_image_oiio PRIVATE engine/src)
 target_link_libraries(gz_image_oiio PRIVATE gz_options PkgConfig::OpenImageIO)
 set_target_properties(gz_image_oiio PROPERTIES PREFIX "" EXPORT_NAME image_oiio
@@ -131,16 +133,16 @@ set_target_properties(gz_image_oiio PROPERTIES PREFIX "" EXPORT_NAME image_oiio
     CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
 add_library(Gz::image_oiio ALIAS gz_image_oiio)
 
-# assimp reads mesh files in a process of its own, gz_import (engine/src/import_process.h): a
+# assimp reads mesh files in a process of its own, gz_import (engine/src/io/import_process.h): a
 # file that crashes or exhausts it then costs an error, not the caller's process. Both gz_io
 # (loadMesh, which starts it) and gz_import itself hold the protocol and the list of extensions
 # assimp reads (assimp_extensions.cpp, which needs no assimp); only gz_import the reader. So a
 # program that links gz_io (gzrender) does not load assimp and its dependencies at start-up.
-add_library(gz_import_protocol OBJECT engine/src/import_process.cpp engine/src/gltf_faces.cpp
-    engine/src/assimp_extensions.cpp)
+add_library(gz_import_protocol OBJECT engine/src/io/import_process.cpp engine/src/io/gltf_faces.cpp
+    engine/src/io/assimp_extensions.cpp)
 target_include_directories(gz_import_protocol PRIVATE ${PROJECT_SOURCE_DIR} engine/include engine/src)
 target_link_libraries(gz_import_protocol PRIVATE gz_options glm::glm)
-add_library(gz_assimp_import OBJECT engine/src/assimp_import.cpp)
+add_library(gz_assimp_import OBJECT engine/src/io/assimp_import.cpp)
 target_include_directories(gz_assimp_import PRIVATE ${PROJECT_SOURCE_DIR} engine/include engine/src)
 target_link_libraries(gz_assimp_import PRIVATE gz_options glm::glm assimp::assimp)
 
@@ -151,8 +153,8 @@ target_link_libraries(gz_import PRIVATE gz_engine gz_options assimp::assimp)
 set_target_properties(gz_import PROPERTIES EXPORT_NAME import)
 add_executable(Gz::import ALIAS gz_import)
 
-add_library(gz_io STATIC engine/src/image_io.cpp engine/src/image_write.cpp
-    engine/src/mesh_import.cpp $<TARGET_OBJECTS:gz_import_protocol>)
+add_library(gz_io STATIC engine/src/io/image_io.cpp engine/src/io/image_write.cpp
+    engine/src/io/mesh_import.cpp $<TARGET_OBJECTS:gz_import_protocol>)
 target_include_directories(gz_io PRIVATE ${PROJECT_SOURCE_DIR} engine/src)
 target_link_libraries(gz_io PUBLIC gz_engine
     PRIVATE $<BUILD_INTERFACE:gz_options> PNG::PNG JPEG::JPEG ZLIB::ZLIB ${CMAKE_DL_LIBS})

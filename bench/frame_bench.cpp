@@ -4,8 +4,8 @@
 // machine's load the way times do.
 #include <gz/gz.h>
 
-#include "script.h"
-#include "tris.h"
+#include "script/script.h"
+#include "io/tris.h"
 
 #include <benchmark/benchmark.h>
 

@@ -1,7 +1,7 @@
 // Loading the seed's triangle format: parseTris on an in-memory file of 200k triangles written
 // the way gz_mesh_gen writes them (%.7g), in parallel chunks (the default) and as one chunk
 // (one thread), in bytes/s.
-#include "tris.h"
+#include "io/tris.h"
 
 #include <benchmark/benchmark.h>
 

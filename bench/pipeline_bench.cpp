@@ -2,8 +2,8 @@
 // frame read back as an image.
 #include <gz/gz.h>
 
-#include "kernels.h"
-#include "soa.h"
+#include "pipeline/kernels.h"
+#include "pipeline/soa.h"
 
 #include <benchmark/benchmark.h>
 

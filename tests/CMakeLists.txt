@@ -65,7 +65,7 @@ gtest_discover_tests(gz_io_test DISCOVERY_TIMEOUT 60)
 
 # A stand-in for gz_import that crashes, hangs or replies wrongly on request (loadMesh's side of
 # the import process is tested against it).
-add_executable(gz_import_misbehave import_misbehave.cpp ${PROJECT_SOURCE_DIR}/engine/src/import_process.cpp)
+add_executable(gz_import_misbehave import_misbehave.cpp ${PROJECT_SOURCE_DIR}/engine/src/io/import_process.cpp)
 target_include_directories(gz_import_misbehave PRIVATE ${PROJECT_SOURCE_DIR}/engine/src)
 target_link_libraries(gz_import_misbehave PRIVATE gz_engine gz_options)
 

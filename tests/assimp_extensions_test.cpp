@@ -1,7 +1,7 @@
 // assimp_extensions_test.cpp — Gz's list of the extensions assimp reads (assimp_extensions.cpp,
 // which lets Gz::io decide what goes to the importer without loading assimp) against assimp's
 // own.
-#include "assimp_import.h"
+#include "io/assimp_import.h"
 
 #include <gtest/gtest.h>
 

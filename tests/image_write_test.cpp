@@ -6,8 +6,8 @@
 // gz_image_oiio module (saveImage(..., ImageWriter::OpenImageIO)) must decode, with
 // OpenImageIO's reader, to the same size, channels and values; where image_write.h promises
 // the same bytes, the bytes must match.
-#include "image_io.h"
-#include "image_write.h"
+#include "io/image_io.h"
+#include "io/image_write.h"
 
 #include <gz/image.h>
 #include <gz/mesh.h>

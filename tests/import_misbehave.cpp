@@ -1,7 +1,7 @@
 // gz_import_misbehave — stands in for gz_import in tests of gz::io::loadMesh's side of the import
-// process: it speaks the same command line (engine/src/import_process.h) and misbehaves as the
+// process: it speaks the same command line (engine/src/io/import_process.h) and misbehaves as the
 // first word of the mesh file says, the ways a crashing, hanging or broken importer could.
-#include "import_process.h"
+#include "io/import_process.h"
 
 #include <gz/mesh.h>
 

@@ -2,7 +2,7 @@
 // files of points loaded as point meshes (gz/mesh_io.h). Counts are checked against files made
 // with known numbers of each thing: out-of-range faces (glTF), degenerate triangles, points,
 // lines, missing normals.
-#include "gltf_faces.h"
+#include "io/gltf_faces.h"
 
 #include <gz/mesh_io.h>
 

@@ -1,10 +1,10 @@
 // Lane-vs-scalar: every kernel, at every ISA level this CPU runs, must give the same bits at
 // its wide width as its 1-lane scalar twin, over random and edge-case inputs.
-#include "kernels.h"
+#include "pipeline/kernels.h"
 #include "reference/reference.h"
-#include "setup.h"
+#include "pipeline/setup.h"
 #include "simd/cpu.h"
-#include "soa.h"
+#include "pipeline/soa.h"
 
 #include <gtest/gtest.h>
 

@@ -4,7 +4,7 @@
 // tests every level the CPU runs: the baseline, AVX2 + FMA, and AVX-512's 14-bit estimates.
 #pragma once
 
-#include "kernels.h"
+#include "pipeline/kernels.h"
 
 #include <cstdint>
 

@@ -5,7 +5,7 @@
 
 namespace gz::GZ_ISA {
 
-#include "shade.inl"
+#include "pipeline/shade.inl"
 
 namespace {
 using L = Scalar;

@@ -6,13 +6,13 @@
 // inside its own namespace (gz::mathtest), for ShadeParams and the lane permutations.
 #define GZ_ISA mathtest
 #define GZ_ISA_FMA 0
-#include "kernels.h"
+#include "pipeline/kernels.h"
 #include "math_probe.h"
 #include "simd/cpu.h"
 #include "simd/lanes.h"
 
 namespace gz::mathtest {
-#include "shade.inl"
+#include "pipeline/shade.inl"
 } // namespace gz::mathtest
 
 #include <gtest/gtest.h>

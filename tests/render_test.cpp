@@ -1,8 +1,8 @@
 // Whole images: both backends bit for bit, both against the textbook reference, thread counts,
 // and the seed's four teapot images.
-#include "pipeline_limits.h"
+#include "pipeline/limits.h"
 #include "scenes.h"
-#include "tris.h"
+#include "io/tris.h"
 
 #include <gtest/gtest.h>
 

@@ -1,6 +1,6 @@
 // script_test.cpp — scene scripts: every command and error class of the parser, and run()'s
 // frames, mesh loading, error locations and repeats against the real Gz.
-#include "script.h"
+#include "script/script.h"
 
 #include <gtest/gtest.h>
 

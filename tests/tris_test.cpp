@@ -1,6 +1,6 @@
 // tris_test.cpp — the seed's triangle format (parseTris / loadTris), its text helpers, and
 // gz::Mesh's own members.
-#include "tris.h"
+#include "io/tris.h"
 
 #include <gtest/gtest.h>
 

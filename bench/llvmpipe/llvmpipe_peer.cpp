@@ -9,8 +9,8 @@
 #define GL_GLEXT_PROTOTYPES // libOSMesa exports every GL entry point: no loader needed
 #include <GL/osmesa.h>
 
-#include "json_string.h"
-#include "script.h"
+#include "script/json_string.h"
+#include "script/script.h"
 #include <gz/mesh_io.h>
 
 #include <gz/gz.h>

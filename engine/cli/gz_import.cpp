@@ -2,12 +2,12 @@
 //
 // Not a program for people: loadMesh starts it for each mesh file assimp reads, so that a file on
 // which assimp crashes, hangs or runs out of memory ends this process, not the caller's. The
-// command line and the reply are described in engine/src/import_process.h.
+// command line and the reply are described in engine/src/io/import_process.h.
 //
 // Exit status: 0 after a reply (a mesh and its warnings, or an error), 3 out of memory, 2 a command
 // line it does not take (another protocol version, or not run by loadMesh).
-#include "assimp_import.h"
-#include "import_process.h"
+#include "io/assimp_import.h"
+#include "io/import_process.h"
 
 #include <cstdio>
 #include <cstdlib>

@@ -3,8 +3,8 @@
 // Exit codes: 0 success; 1 bad input or I/O (one line on stderr: "file:line: expected ...");
 // 2 usage error (a message and the usage line on stderr). What a mesh import dropped or changed
 // is told on stderr as "warning: PATH: ..." lines (gz::io::ImportWarning), even with --quiet.
-#include "json_string.h"
-#include "script.h"
+#include "script/json_string.h"
+#include "script/script.h"
 #include <gz/mesh_io.h>
 
 #include <gz/gz.h>

@@ -3,7 +3,7 @@
 // tiny and fixed and whose saves keep the image (see fuzz_common.h for what counts as a bug).
 #include "fuzz_common.h"
 
-#include "script.h"
+#include "script/script.h"
 
 #include <cstddef>
 #include <cstdint>

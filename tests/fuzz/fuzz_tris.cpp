@@ -4,7 +4,7 @@
 // give the same mesh or the same error as one chunk.
 #include "fuzz_common.h"
 
-#include "tris.h"
+#include "io/tris.h"
 
 #include <cstddef>
 #include <cstdint>

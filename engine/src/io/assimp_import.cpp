@@ -1,9 +1,9 @@
 // assimp_import.cpp — a mesh file read by assimp in this process (the gz_import program).
-#include "assimp_import.h"
+#include "io/assimp_import.h"
 
-#include "gltf_faces.h"
-#include "import_process.h"
-#include "tris.h"
+#include "io/gltf_faces.h"
+#include "io/import_process.h"
+#include "io/tris.h"
 
 #include <assimp/DefaultLogger.hpp>
 #include <assimp/Importer.hpp>

@@ -2,7 +2,7 @@
 #include <gz/mesh.h>
 #include <gz/shade.h>
 
-#include "kernels.h"
+#include "pipeline/kernels.h"
 #include "simd/cpu.h"
 
 #include <cmath>

@@ -1,4 +1,4 @@
-#include "frame.h"
+#include "pipeline/frame.h"
 
 #include "simd/cpu.h"
 
@@ -20,64 +20,7 @@ using limits::kStampW;
 using limits::kTileOrder;
 using limits::kTileSize;
 
-Frame& Frame::operator=(const Frame& other) {
-    if (other.pending_ != 0 || pending_ != 0)
-        throw std::logic_error("gz::Frame: copying a frame with pending triangles");
-    width_ = other.width_;
-    height_ = other.height_;
-    tilesX_ = other.tilesX_;
-    tilesY_ = other.tilesY_;
-    stamps_ = other.stamps_;
-    bins_.resize(other.bins_.size());
-    lazy_ = other.lazy_;
-    std::copy(std::begin(other.clearRgba_), std::end(other.clearRgba_), clearRgba_);
-    clearDepth_ = other.clearDepth_;
-    states_.clear();
-    lights_.clear();
-    return *this;
-}
-
-Frame& Frame::operator=(Frame&& other) noexcept {
-    if (this == &other) return *this;
-    width_ = std::exchange(other.width_, 0);
-    height_ = std::exchange(other.height_, 0);
-    tilesX_ = std::exchange(other.tilesX_, 0);
-    tilesY_ = std::exchange(other.tilesY_, 0);
-    stamps_ = std::move(other.stamps_);
-    parts_ = std::move(other.parts_);
-    spare_ = std::move(other.spare_);
-    pending_ = std::exchange(other.pending_, 0);
-    spareRecords_ = std::exchange(other.spareRecords_, 0);
-    bins_ = std::move(other.bins_);
-    states_ = std::move(other.states_);
-    lights_ = std::move(other.lights_);
-    lazy_ = std::move(other.lazy_);
-    std::copy(std::begin(other.clearRgba_), std::end(other.clearRgba_), clearRgba_);
-    clearDepth_ = other.clearDepth_;
-    other.stamps_.clear(), other.parts_.clear(), other.spare_.clear(), other.bins_.clear();
-    other.states_.clear(), other.lights_.clear(), other.lazy_.clear();
-    return *this;
-}
-
-// Rendered parts are kept for reuse up to twice the pending limit's records (a frame's worth of
-// parts); the rest are freed, so many small draws cannot each keep a large part alive.
-void Frame::releasePending() {
-    for (auto& b : bins_) b.clear();
-    constexpr size_t kSpareRecords = 2 * size_t(limits::kMaxPendingTriangles);
-    for (auto& p : parts_) {
-        if (spareRecords_ + p.capacity() > kSpareRecords) continue; // freed with parts_
-        p.clear();
-        spareRecords_ += p.capacity();
-        spare_.push_back(std::move(p));
-    }
-    parts_.clear();
-    pending_ = 0;
-    states_.clear();
-    lights_.clear();
-}
-
 void Frame::resize(int width, int height) {
-    releasePending();
     if (width == width_ && height == height_) return; // keep the buffers (the caller clears)
     width_ = width;
     height_ = height;
@@ -85,81 +28,22 @@ void Frame::resize(int width, int height) {
     tilesY_ = (height + kTileSize - 1) / kTileSize;
     // A new frame is all zeros, lazily: no plane is written until a triangle lands.
     stamps_.resize(size_t(tilesX_) * tilesY_ * kStampsPerTile);
-    bins_.assign(size_t(tilesX_) * tilesY_, {});
-    lazy_.assign(bins_.size(), kLazyColor | kLazyDepth);
+    lazy_.assign(size_t(tilesX_) * tilesY_, kLazyColor | kLazyDepth);
     std::fill(std::begin(clearRgba_), std::end(clearRgba_), 0.f);
     clearDepth_ = 0.f;
 }
 
-uint32_t Frame::addState(const DrawStateK& state, const std::vector<LightK>& lights) {
-    lights_.push_back(lights);
-    DrawStateK s = state;
-    s.shade.lights = lights_.back().data();
-    s.shade.lightCount = int(lights_.back().size());
-    states_.push_back(s);
-    return uint32_t(states_.size() - 1);
-}
-
-void Frame::binPart(const TriList& part, PartBins& bins) const {
-    // A counting sort by tile: count each tile's entries, then place them in order.
-    const size_t tiles = bins_.size();
-    bins.start.assign(tiles + 1, 0);
-    const auto forTiles = [&](const TriSetup& t, auto&& f) {
-        for (int ty = t.minY >> kTileOrder; ty <= t.maxY >> kTileOrder; ++ty)
-            for (int tx = t.minX >> kTileOrder; tx <= t.maxX >> kTileOrder; ++tx)
-                f(size_t(ty) * tilesX_ + tx);
-    };
-    for (const TriSetup& t : part) forTiles(t, [&](size_t tile) { ++bins.start[tile + 1]; });
-    for (size_t tile = 0; tile < tiles; ++tile) bins.start[tile + 1] += bins.start[tile];
-    bins.index.resize(bins.start[tiles]);
-    std::vector<uint32_t> next(bins.start.begin(), bins.start.end() - 1);
-    for (size_t i = 0; i < part.size(); ++i)
-        forTiles(part[i], [&](size_t tile) { bins.index[next[tile]++] = uint32_t(i); });
-}
-
-void Frame::append(TriList* parts, const PartBins* bins, size_t count, tbb::task_arena& arena) {
-    try {
-        parts_.reserve(parts_.size() + count); // so the moves below cannot throw
-        arena.execute([&] {
-            tbb::parallel_for(tbb::blocked_range<size_t>(0, bins_.size(), 8),
-                              [&](const tbb::blocked_range<size_t>& range) {
-                                  for (size_t tile = range.begin(); tile != range.end(); ++tile)
-                                      for (size_t p = 0; p < count; ++p)
-                                          for (uint32_t k = bins[p].start[tile];
-                                               k < bins[p].start[tile + 1]; ++k)
-                                              bins_[tile].push_back(&parts[p][bins[p].index[k]]);
-                              });
-        });
-    } catch (...) {
-        releasePending(); // no bin may address the caller's parts
-        throw;
-    }
-    // Moving a vector keeps its elements where they are, so the addresses stay valid. Empty
-    // parts (every triangle culled) stay with the caller.
-    for (size_t p = 0; p < count; ++p) {
-        if (parts[p].empty()) continue;
-        pending_ += parts[p].size();
-        parts_.push_back(std::move(parts[p]));
-        parts[p] = {};
-        if (!spare_.empty()) {
-            parts[p] = std::move(spare_.back());
-            spare_.pop_back();
-            spareRecords_ -= parts[p].capacity();
-        }
-    }
-}
-
-FragmentCounts Frame::render(const Kernels& kernels, tbb::task_arena& arena) {
+FragmentCounts Frame::render(const Kernels& kernels, Bins& bins, tbb::task_arena& arena) {
     std::atomic<uint64_t> written{0}, lit{0};
-    if (pending_ != 0) {
+    if (bins.pending() != 0) {
         arena.execute([&] {
             tbb::parallel_for(
-                tbb::blocked_range<size_t>(0, bins_.size(), 1),
+                tbb::blocked_range<size_t>(0, tiles(), 1),
                 [&](const tbb::blocked_range<size_t>& range) {
                     simd::FlushDenormals ftz;
                     FragmentCounts local{};
                     for (size_t tile = range.begin(); tile != range.end(); ++tile) {
-                        const auto& tris = bins_[tile];
+                        const auto& tris = bins.tile(tile);
                         if (tris.empty()) continue;
                         TileJob job{stamps_.data() + tile * kStampsPerTile,
                                     int(tile % tilesX_) * kTileSize,
@@ -168,7 +52,7 @@ FragmentCounts Frame::render(const Kernels& kernels, tbb::task_arena& arena) {
                                     height_,
                                     tris.data(),
                                     tris.size(),
-                                    states_.data(),
+                                    bins.states(),
                                     lazy_[tile],
                                     {clearRgba_[0], clearRgba_[1], clearRgba_[2], clearRgba_[3]},
                                     clearDepth_,
@@ -183,7 +67,7 @@ FragmentCounts Frame::render(const Kernels& kernels, tbb::task_arena& arena) {
                 });
         });
     }
-    releasePending();
+    bins.release();
     return {written, lit, 0};
 }
 
@@ -200,7 +84,7 @@ void Frame::clear(bool color, bool depth, const float rgba[4], float depthValue)
 // (Row by row of the image across the tiles, the image took 1.6 times as long on one thread.)
 template <class F> void Frame::forEachStamp(tbb::task_arena& arena, LazyPlane plane, F&& f) const {
     arena.execute([&] {
-        tbb::parallel_for(size_t(0), bins_.size(), [&](size_t tile) {
+        tbb::parallel_for(size_t(0), tiles(), [&](size_t tile) {
             const int tx = int(tile % tilesX_) * kTileSize, ty = int(tile / tilesX_) * kTileSize;
             const int w = std::min(kTileSize, width_ - tx), h = std::min(kTileSize, height_ - ty);
             const bool lazyTile = lazy(tile, plane);

@@ -1,10 +1,10 @@
 // image_io.cpp — Image::save: PNG, BMP, TGA, JPEG and PPM through Gz's own encoders
 // (image_write.h), every other format through OpenImageIO in the gz_image_oiio module
 // (image_oiio.h), loaded on first use (part of Gz::io).
-#include "image_io.h"
+#include "io/image_io.h"
 
-#include "image_oiio.h"
-#include "image_write.h"
+#include "io/image_oiio.h"
+#include "io/image_write.h"
 
 #include <gz/mesh.h>
 

@@ -1,5 +1,5 @@
 // tris.cpp — the seed's triangle format, the text helpers both parsers share, and gz::Mesh.
-#include "tris.h"
+#include "io/tris.h"
 
 #include <algorithm>
 #include <array>

@@ -3,7 +3,7 @@
 // gz::io::isSeedFormat asks this for every `draw`; asking assimp itself (an Assimp::Importer
 // constructs all its importers) would make every program that links Gz::io load libassimp and
 // its dependencies at start-up, though the import itself runs in the gz_import process.
-#include "assimp_import.h"
+#include "io/assimp_import.h"
 
 #include <algorithm>
 #include <cctype>

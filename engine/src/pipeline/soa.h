@@ -1,7 +1,7 @@
 // soa.h — structure-of-arrays storage: N float planes, 32-byte aligned, padded to whole stamps.
 #pragma once
 
-#include "pipeline_limits.h"
+#include "pipeline/limits.h"
 
 #include <array>
 #include <cstddef>

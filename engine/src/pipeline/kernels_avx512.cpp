@@ -5,12 +5,12 @@
 #define GZ_ISA avx512
 #define GZ_ISA_FMA 1
 #define GZ_ISA_AVX512 1
-#include "kernels.h"
+#include "pipeline/kernels.h"
 #include "simd/lanes.h"
 
 namespace gz::avx512 {
 
-#include "shade.inl"
+#include "pipeline/shade.inl"
 
 void shadeWide(const ShadeJob& job) { shadeKernel<Wide16>(job); }
 void shadeScalar(const ShadeJob& job) { shadeKernel<Scalar>(job); }

@@ -15,10 +15,10 @@
 //   draw PATH                      relative to the script's folder
 //   save PATH                      relative to the output folder; the extension picks the format
 // A path is one word, or "double quoted" to hold spaces or `#`.
-#include "script.h"
+#include "script/script.h"
 
-#include "pipeline_limits.h"
-#include "tris.h"
+#include "pipeline/limits.h"
+#include "io/tris.h"
 
 #include <algorithm>
 #include <array>

@@ -1,4 +1,4 @@
-#include "setup.h"
+#include "pipeline/setup.h"
 
 #include <algorithm>
 #include <cmath>

@@ -11,7 +11,7 @@
 //   indices, of the POSITION accessor's) as the header says, and SetFaceAndAdvance skips those
 //   that name a vertex at or past the POSITION count.
 // A document assimp would have rejected (a reference out of range, no "count") gives no count.
-#include "gltf_faces.h"
+#include "io/gltf_faces.h"
 
 #include <algorithm>
 #include <array>

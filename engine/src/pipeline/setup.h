@@ -24,8 +24,8 @@
 // double lanes: the same records (tests/kernel_test.cpp SetupKernel).
 #pragma once
 
-#include "kernels.h"
-#include "uninitialized.h"
+#include "pipeline/kernels.h"
+#include "pipeline/uninitialized.h"
 
 #include <cstdint>
 #include <vector>

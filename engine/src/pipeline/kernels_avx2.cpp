@@ -2,7 +2,7 @@
 // The only source built with -mavx2 -mfma alone.
 #define GZ_ISA avx2
 #define GZ_ISA_FMA 1
-#include "kernels_isa.inl"
+#include "pipeline/kernels_isa.inl"
 
 // The AVX-512 level: these kernels, with the Phong fragments lit by kernels_avx512.cpp (16
 // lanes, whole stamps two at a time in place; its scalar twin for the scalar backend).

@@ -1,5 +1,5 @@
 // import_process.cpp — the protocol between loadMesh and the gz_import program (both sides).
-#include "import_process.h"
+#include "io/import_process.h"
 
 #include <algorithm>
 #include <array>

@@ -1,5 +1,5 @@
 // dispatch.cpp — picks the kernels for the running CPU.
-#include "kernels.h"
+#include "pipeline/kernels.h"
 
 #include "simd/cpu.h"
 

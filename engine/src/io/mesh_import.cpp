@@ -2,9 +2,9 @@
 // (part of Gz::io).
 #include <gz/mesh_io.h>
 
-#include "assimp_import.h"
-#include "import_process.h"
-#include "tris.h"
+#include "io/assimp_import.h"
+#include "io/import_process.h"
+#include "io/tris.h"
 
 #include <algorithm>
 #include <array>

@@ -1,5 +1,5 @@
 // image_oiio.cpp — the gz_image_oiio module: an image encoded by OpenImageIO (see image_oiio.h).
-#include "image_oiio.h"
+#include "io/image_oiio.h"
 
 #include <OpenImageIO/filesystem.h>
 #include <OpenImageIO/imageio.h>

@@ -1,11 +1,11 @@
-// gz.cpp — the facade: OpenGL-like state, the matrix stack, and draws into the pipeline.
+// gz.cpp — the facade: OpenGL-like state and the matrix stack; its draws go to the draw driver
+// (pipeline/draw.h), its reads to the frame (pipeline/frame.h).
 #include <gz/gz.h>
 
-#include "frame.h"
-#include "kernels.h"
-#include "setup.h"
-#include "simd/cpu.h"
-#include "soa.h"
+#include "pipeline/bin.h"
+#include "pipeline/draw.h"
+#include "pipeline/frame.h"
+#include "pipeline/kernels.h"
 
 #include <algorithm>
 #include <array>
@@ -14,7 +14,6 @@
 
 #include <tbb/global_control.h>
 #include <tbb/info.h>
-#include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 
 #include <glm/gtc/matrix_inverse.hpp>
@@ -64,7 +63,7 @@ struct Gz::Impl {
     explicit Impl(const Options& o)
         : options(o), isa(resolveIsa(o.isa)), kernels(&kernelsFor(isa, o.backend)),
           threads(threadCount(o.threads, o.oversubscribe)), parallelism(allowParallelism(threads)),
-          arena(threads) {}
+          arena(threads), driver(*kernels, arena, threads) {}
 
     static int threadCount(int requested, bool oversubscribe) {
         const int hardware = std::max(1, int(std::thread::hardware_concurrency()));
@@ -87,6 +86,8 @@ struct Gz::Impl {
     tbb::task_arena arena;
     State st;
     Frame frame;
+    Bins bins; // the frame's pending triangles
+    DrawDriver driver;
 
     // Immediate mode: the seed's three queues. Positions go straight into the batch's planes;
     // normals and colors wait in their own queues until end() pairs them with the vertices.
@@ -96,34 +97,12 @@ struct Gz::Impl {
     std::vector<float> normalQueue; // x y z per entry
     std::vector<float> colorQueue;  // r g b a per entry
 
-    // Buffers kept between draws: the vertex stage's output for an indexed mesh, setup blocks,
-    // and per thread of the arena a block of an unindexed mesh's vertex stage output and the
-    // zero-padded copy of a last partial stamp of input.
-    SoaPlanes<kVertexOut> vout;
-    std::vector<TriList> setupParts;
-    std::vector<Frame::PartBins> setupBins;
-    struct ThreadBuffers {
-        SoaPlanes<kVertexOut> vout;
-        SoaPlanes<kVertexIn> tail;
-    };
-    std::vector<ThreadBuffers> perThread = std::vector<ThreadBuffers>(size_t(threads));
-    // The calling thread's slot in the arena. Safe while a task using it makes no TBB call of
-    // its own (the vertex stage, setup and binning make none), so no other task can run on the
-    // thread in the middle of it.
-    ThreadBuffers& thisThread() {
-        return perThread[size_t(tbb::this_task_arena::current_thread_index())];
-    }
-
     void finish() {
-        const FragmentCounts counts = frame.render(*kernels, arena);
+        const FragmentCounts counts = frame.render(*kernels, bins, arena);
         st.stats.fragments += counts.written;
         st.stats.lit += counts.lit;
     }
     void draw(const Mesh& mesh);
-    void vertexRange(const VertexJob& job, size_t n, SoaPlanes<kVertexIn>& tail) const;
-    void runVertexStage(const VertexJob& job, size_t n);
-    void runSetup(Primitive primitive, const float* const* vo, const uint32_t* indices,
-                  const VertexJob* unindexed, size_t first, size_t count, uint32_t state);
     std::vector<LightK> eyeLights() const;
 };
 
@@ -145,138 +124,29 @@ std::vector<LightK> Gz::Impl::eyeLights() const {
 void Gz::Impl::draw(const Mesh& mesh) {
     if (!st.frameReady) throw Error("draw before initFrameSize");
     mesh.validate();
-    const size_t n = mesh.vertexCount();
     const bool points = mesh.primitive == Primitive::Points;
     const size_t primitives = points ? mesh.pointCount() : mesh.triangleCount();
     (points ? st.stats.points : st.stats.triangles) += primitives;
     if (primitives == 0) return;
 
-    const std::vector<LightK> lights = eyeLights();
     const bool lighting = (st.caps & GZ_LIGHTING) != 0;
     // Points are lit as vertices in either shade model.
     const bool phong = lighting && st.shadeModel == GZ_PHONG && !points;
-    DrawStateK ds{};
-    ds.shade = ShadeParams{lights.data(), int(lights.size()), st.kA, st.s};
-    ds.mode = phong ? FragMode::Phong : FragMode::Color;
-    ds.depthTest = (st.caps & GZ_DEPTH_TEST) != 0;
-    ds.perspective = st.perspective;
-
-    // Vertex stage: reads the mesh's arrays in place (unaligned), writes padded aligned SoA.
-    VertexJob job{};
-    const std::vector<float>* planes[kVertexIn] = {&mesh.x,  &mesh.y, &mesh.z, &mesh.nx, &mesh.ny,
-                                                   &mesh.nz, &mesh.r, &mesh.g, &mesh.b,  &mesh.a};
-    for (int p = 0; p < kVertexIn; ++p) job.in[p] = planes[p]->data();
+    DrawJob job{};
+    job.mesh = &mesh;
+    job.lights = eyeLights();
+    job.state.shade = ShadeParams{job.lights.data(), int(job.lights.size()), st.kA, st.s};
+    job.state.mode = phong ? FragMode::Phong : FragMode::Color;
+    job.state.depthTest = (st.caps & GZ_DEPTH_TEST) != 0;
+    job.state.perspective = st.perspective;
+    job.lightVertices = lighting && !phong;
     const glm::dmat4 mv = st.view * st.modelStack.back();
     copyMatrix(st.projection * mv, job.mvp);
     copyMatrix(mv, job.mv);
     const glm::dmat3 nrm = glm::inverseTranspose(glm::dmat3(mv));
     const double* np = glm::value_ptr(nrm);
     for (int i = 0; i < 9; ++i) job.nrm[i] = float(np[i]);
-    job.gouraud = lighting && !phong ? &ds.shade : nullptr;
-    job.perspective = st.perspective;
-
-    // A bounded number of triangles pending at a time. An indexed mesh runs its vertex stage
-    // once, whole (a shared vertex is transformed and lit once); consecutive triples run it
-    // per setup block, right before the block's setup reads it from the core's cache, so
-    // memory stays near the mesh's own size however big it is.
-    const uint32_t* indices = mesh.indices.empty() ? nullptr : mesh.indices.data();
-    const float* vo[kVertexOut] = {};
-    if (indices) {
-        vout.resize(n);
-        for (int p = 0; p < kVertexOut; ++p) job.out[p] = vout.plane(p), vo[p] = vout.plane(p);
-        runVertexStage(job, n);
-    }
-    uint32_t state = frame.addState(ds, lights);
-    const Primitive primitive = mesh.primitive;
-    for (size_t first = 0; first < primitives; first += limits::kMaxPendingTriangles) {
-        const size_t count = std::min<size_t>(limits::kMaxPendingTriangles, primitives - first);
-        runSetup(primitive, vo, indices, indices ? nullptr : &job, first, count, state);
-        if (frame.pending() >= size_t(limits::kMaxPendingTriangles)) {
-            finish();
-            state = frame.addState(ds, lights);
-        }
-    }
-}
-
-// The vertex stage over the job's n vertices on the calling thread (outputs padded to whole
-// stamps): whole stamps straight from the mesh, a last partial one through a zero-padded copy,
-// so the kernel never runs a tail.
-void Gz::Impl::vertexRange(const VertexJob& job, size_t n, SoaPlanes<kVertexIn>& tail) const {
-    simd::FlushDenormals ftz;
-    const size_t whole = n / limits::kStampSize * limits::kStampSize;
-    if (whole > 0) {
-        VertexJob j = job;
-        j.count = whole;
-        kernels->vertexStage(j);
-    }
-    if (whole < n) {
-        tail.resize(limits::kStampSize);
-        VertexJob j = job;
-        for (int p = 0; p < kVertexIn; ++p) {
-            std::copy(job.in[p] + whole, job.in[p] + n, tail.plane(p));
-            std::fill(tail.plane(p) + (n - whole), tail.plane(p) + limits::kStampSize, 0.f);
-            j.in[p] = tail.plane(p);
-        }
-        for (int p = 0; p < kVertexOut; ++p) j.out[p] += whole;
-        j.count = limits::kStampSize;
-        kernels->vertexStage(j);
-    }
-}
-
-// Blocks of vertices in parallel.
-void Gz::Impl::runVertexStage(const VertexJob& job, size_t n) {
-    constexpr size_t kBlock = 4096;
-    const size_t blocks = (n + kBlock - 1) / kBlock;
-    arena.execute([&] {
-        tbb::parallel_for(size_t(0), blocks, [&](size_t b) {
-            VertexJob j = job;
-            for (int p = 0; p < kVertexIn; ++p) j.in[p] += b * kBlock;
-            for (int p = 0; p < kVertexOut; ++p) j.out[p] += b * kBlock;
-            vertexRange(j, std::min(kBlock, n - b * kBlock), thisThread().tail);
-        });
-    });
-}
-
-// Primitives [first, first + count) set up in parallel blocks, appended and binned in order.
-// Indexed: from the vertex stage's output `vo`. Unindexed: each block runs the vertex stage of
-// `unindexed` on its own vertices first, into its thread's buffer.
-void Gz::Impl::runSetup(Primitive primitive, const float* const* vo, const uint32_t* indices,
-                        const VertexJob* unindexed, size_t first, size_t count, uint32_t state) {
-    const size_t corners = primitive == Primitive::Points ? 1 : 3; // vertices per primitive
-    const auto setup = [&](const float* const* planes, const uint32_t* idx, size_t begin, size_t n,
-                           TriList& out) {
-        if (primitive == Primitive::Points)
-            setupPoints(planes, idx, begin, n, SetupTarget{frame.width(), frame.height(), state},
-                        out);
-        else
-            setupTriangles(*kernels, planes, idx, begin, n,
-                           SetupTarget{frame.width(), frame.height(), state}, out);
-    };
-    constexpr size_t kBlock = 2048;
-    const size_t blocks = (count + kBlock - 1) / kBlock;
-    if (setupParts.size() < blocks) setupParts.resize(blocks), setupBins.resize(blocks);
-    arena.execute([&] {
-        tbb::parallel_for(size_t(0), blocks, [&](size_t b) {
-            setupParts[b].clear();
-            const size_t begin = first + b * kBlock;
-            const size_t triangles = std::min(kBlock, first + count - begin);
-            if (unindexed) {
-                ThreadBuffers& buffers = thisThread();
-                VertexJob j = *unindexed;
-                for (int p = 0; p < kVertexIn; ++p) j.in[p] += corners * begin;
-                buffers.vout.resize(corners * triangles);
-                const float* blockOut[kVertexOut];
-                for (int p = 0; p < kVertexOut; ++p)
-                    j.out[p] = buffers.vout.plane(p), blockOut[p] = buffers.vout.plane(p);
-                vertexRange(j, corners * triangles, buffers.tail);
-                setup(blockOut, nullptr, 0, triangles, setupParts[b]);
-            } else {
-                setup(vo, indices, begin, triangles, setupParts[b]);
-            }
-            frame.binPart(setupParts[b], setupBins[b]);
-        });
-    });
-    frame.append(setupParts.data(), setupBins.data(), blocks, arena);
+    driver.draw(job, frame.width(), frame.height(), bins, [this] { finish(); });
 }
 
 Gz::Gz(const Options& options) : impl_(std::make_unique<Impl>(options)) {}
@@ -291,6 +161,7 @@ void Gz::initFrameSize(int width, int height) {
         throw Error("frame size must be 1.." + std::to_string(limits::kMaxFrameSize) +
                     " pixels a side, got " + std::to_string(width) + "x" + std::to_string(height));
     impl_->frame.resize(width, height);
+    impl_->bins.resize(impl_->frame.tilesX(), impl_->frame.tilesY());
     impl_->st.frameReady = true;
     const glm::vec4& c = impl_->st.clearColor;
     const float rgba[4] = {c.r, c.g, c.b, c.a};
@@ -406,28 +277,6 @@ void pairQueue(const std::vector<float>& queue, const char* what, size_t n,
                const std::array<std::vector<float>*, K>& planes) {
     const size_t entries = queue.size() / K;
     if (entries != n && entries > 1)
-        throw Error("end: " + std::to_string(n) + (n == 1 ? " vertex" : " vertices") + " but " +
-                    std::to_string(entries) + " " + what + "s (expected " + std::to_string(n) +
-                    ", 1 or none)");
-    for (size_t k = 0; k < K; ++k) {
-        std::vector<float>& plane = *planes[k];
-        if (entries == n) {
-            plane.resize(n);
-            for (size_t i = 0; i < n; ++i) plane[i] = queue[i * K + k];
-        } else {
-            plane.assign(n, entries == 1 ? queue[k] : fallback[k]);
-        }
-    }
-}
-} // namespace
-
-void Gz::end() {
-    if (!impl_->inBegin) throw Error("end without begin");
-    impl_->inBegin = false;
-    Mesh batch = std::move(impl_->batch);
-    impl_->batch = Mesh{};
-    const size_t n = batch.vertexCount();
-    if (impl_->primitive == GZ_TRIANGLES && n % 3 != 0)
         throw Error("end: " + std::to_string(n) + " vertices are not whole triangles (" +
                     std::to_string(n % 3) + " left over)");
     pairQueue<3>(impl_->normalQueue, "normal", n, {0.f, 0.f, 1.f},
@@ -472,6 +321,7 @@ void Gz::restore(const Snapshot& s) {
     impl_->finish();
     impl_->st = s.state;
     impl_->frame = s.frame;
+    impl_->bins.resize(impl_->frame.tilesX(), impl_->frame.tilesY());
 }
 
 const glm::dmat4& Gz::viewMatrix() const { return impl_->st.view; }

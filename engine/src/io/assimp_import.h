@@ -5,7 +5,7 @@
 // memory costs the caller an error instead of its process.
 #pragma once
 
-#include "import_process.h"
+#include "io/import_process.h"
 
 #include <gz/mesh.h>
 

@@ -1,5 +1,5 @@
 // image_write.cpp — PNG (libpng), JPEG (libjpeg), BMP, TGA and PPM encoders into memory.
-#include "image_write.h"
+#include "io/image_write.h"
 
 #include <gz/mesh.h>
 

@@ -12,7 +12,7 @@
 
 #include <gz/backend.h>
 
-#include "pipeline_limits.h"
+#include "pipeline/limits.h"
 
 #include <cstddef>
 #include <cstdint>

@@ -1,19 +1,19 @@
 // kernels_isa.inl — the body of every kernels_<isa>.cpp: the lane vocabulary, the kernel
 // templates and their two instantiations, all inside namespace gz::GZ_ISA.
-#include "kernels.h"
+#include "pipeline/kernels.h"
 #include "simd/lanes.h"
 
 namespace gz::GZ_ISA {
 
 // In dependency order (each block apart so that include sorting keeps it).
-#include "shade.inl"
+#include "pipeline/shade.inl"
 
-#include "vertex.inl"
+#include "pipeline/vertex.inl"
 
-#include "raster.inl"
+#include "pipeline/raster.inl"
 
 #if GZ_ISA_FMA
-#include "setup.inl"
+#include "pipeline/setup.inl"
 #endif
 
 // Lighting: who lights Phong fragments (raster.inl), and then the embedding API's kernel too.

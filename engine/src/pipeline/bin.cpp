@@ -1,0 +1,89 @@
+#include "pipeline/bin.h"
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
+namespace gz {
+
+using limits::kTileOrder;
+
+void Bins::resize(int tilesX, int tilesY) {
+    release();
+    tilesX_ = tilesX;
+    bins_.assign(size_t(tilesX) * size_t(tilesY), {});
+}
+
+void Bins::release() {
+    for (auto& b : bins_) b.clear();
+    constexpr size_t kSpareRecords = 2 * size_t(limits::kMaxPendingTriangles);
+    for (auto& p : parts_) {
+        if (spareRecords_ + p.capacity() > kSpareRecords) continue; // freed with parts_
+        p.clear();
+        spareRecords_ += p.capacity();
+        spare_.push_back(std::move(p));
+    }
+    parts_.clear();
+    pending_ = 0;
+    states_.clear();
+    lights_.clear();
+}
+
+uint32_t Bins::addState(const DrawStateK& state, const std::vector<LightK>& lights) {
+    lights_.push_back(lights);
+    DrawStateK s = state;
+    s.shade.lights = lights_.back().data();
+    s.shade.lightCount = int(lights_.back().size());
+    states_.push_back(s);
+    return uint32_t(states_.size() - 1);
+}
+
+void Bins::binPart(const TriList& part, PartBins& bins) const {
+    // A counting sort by tile: count each tile's entries, then place them in order.
+    const size_t tiles = bins_.size();
+    bins.start.assign(tiles + 1, 0);
+    const auto forTiles = [&](const TriSetup& t, auto&& f) {
+        for (int ty = t.minY >> kTileOrder; ty <= t.maxY >> kTileOrder; ++ty)
+            for (int tx = t.minX >> kTileOrder; tx <= t.maxX >> kTileOrder; ++tx)
+                f(size_t(ty) * tilesX_ + tx);
+    };
+    for (const TriSetup& t : part) forTiles(t, [&](size_t tile) { ++bins.start[tile + 1]; });
+    for (size_t tile = 0; tile < tiles; ++tile) bins.start[tile + 1] += bins.start[tile];
+    bins.index.resize(bins.start[tiles]);
+    std::vector<uint32_t> next(bins.start.begin(), bins.start.end() - 1);
+    for (size_t i = 0; i < part.size(); ++i)
+        forTiles(part[i], [&](size_t tile) { bins.index[next[tile]++] = uint32_t(i); });
+}
+
+void Bins::append(TriList* parts, const PartBins* bins, size_t count, tbb::task_arena& arena) {
+    try {
+        parts_.reserve(parts_.size() + count); // so the moves below cannot throw
+        arena.execute([&] {
+            tbb::parallel_for(tbb::blocked_range<size_t>(0, bins_.size(), 8),
+                              [&](const tbb::blocked_range<size_t>& range) {
+                                  for (size_t tile = range.begin(); tile != range.end(); ++tile)
+                                      for (size_t p = 0; p < count; ++p)
+                                          for (uint32_t k = bins[p].start[tile];
+                                               k < bins[p].start[tile + 1]; ++k)
+                                              bins_[tile].push_back(&parts[p][bins[p].index[k]]);
+                              });
+        });
+    } catch (...) {
+        release(); // no bin may address the caller's parts
+        throw;
+    }
+    // Moving a vector keeps its elements where they are, so the addresses stay valid. Empty
+    // parts (every triangle culled) stay with the caller.
+    for (size_t p = 0; p < count; ++p) {
+        if (parts[p].empty()) continue;
+        pending_ += parts[p].size();
+        parts_.push_back(std::move(parts[p]));
+        parts[p] = {};
+        if (!spare_.empty()) {
+            parts[p] = std::move(spare_.back());
+            spare_.pop_back();
+            spareRecords_ -= parts[p].capacity();
+        }
+    }
+}
+
+} // namespace gz

@@ -1,0 +1,60 @@
+// frame.h — the tiled framebuffer: renders the binned triangles tile by tile, and resolves.
+//
+// Consumes: the bins (bin.h: per tile its set-up triangles in submission order, and their draw
+// states). Produces: the frame, resolved to a linear image on request. The frame is stored as
+// 64x64 tiles of 4x2 stamps (kernels.h StampData), so a tile's depth and colors are contiguous
+// and one stamp plane is one aligned vector. Rendering runs the tiles in parallel, each one's
+// triangles in order, so the result does not depend on the thread count.
+#pragma once
+
+#include "pipeline/bin.h"
+#include "pipeline/kernels.h"
+#include "pipeline/uninitialized.h"
+
+#include <gz/image.h>
+
+#include <vector>
+
+#include <tbb/task_arena.h>
+
+namespace gz {
+
+class Frame {
+  public:
+    // A new size makes every plane 0 (lazily: nothing is written); the same size keeps the
+    // planes as they are. Bins for the frame: resize(tilesX(), tilesY()).
+    void resize(int width, int height);
+    int width() const { return width_; }
+    int height() const { return height_; }
+    int tilesX() const { return tilesX_; }
+    int tilesY() const { return tilesY_; }
+    bool empty() const { return width_ == 0; }
+
+    // Renders every triangle pending in `bins` (binned for this frame's tiles), then releases
+    // them.
+    FragmentCounts render(const Kernels& kernels, Bins& bins, tbb::task_arena& arena);
+
+    // Fills the chosen planes (call after render()). Lazily: a tile's planes hold the clear
+    // values without being written until a triangle lands in the tile (the tile kernel then
+    // fills them, in the parallel render pass, right before the tile's triangles); tiles no
+    // triangle touches are never written, and resolve reads the clear values for them.
+    void clear(bool color, bool depth, const float rgba[4], float depthValue);
+    // The frame as a linear image, and its depth (row-major, row 0 at the top), converted tile
+    // by tile in parallel.
+    Image resolve(tbb::task_arena& arena) const;
+    std::vector<float> resolveDepth(tbb::task_arena& arena) const;
+
+  private:
+    template <class F> void forEachStamp(tbb::task_arena& arena, LazyPlane plane, F&& f) const;
+    bool lazy(size_t tile, LazyPlane plane) const { return (lazy_[tile] & plane) != 0; }
+    size_t tiles() const { return lazy_.size(); }
+
+    int width_ = 0, height_ = 0, tilesX_ = 0, tilesY_ = 0;
+    // Default-initialized: resizing writes nothing (a new frame's tiles hold their clear values
+    // lazily, so no stamp is read before it is written).
+    std::vector<StampData, Uninitialized<StampData>> stamps_; // tile-major, then stamp rows
+    std::vector<uint8_t> lazy_; // per tile: LazyPlane bits of planes that hold the clear values
+    float clearRgba_[4] = {0, 0, 0, 0}, clearDepth_ = 0;
+};
+
+} // namespace gz
