@@ -33,11 +33,11 @@ option(GZ_CONSUMER_IO "Also check Gz::io (needs libpng, libjpeg, zlib; runs Open
 if(GZ_CONSUMER_IO)
     find_package(Gz 0.2 REQUIRED COMPONENTS io)
     add_executable(gz_consumer_io main.cpp)
-    # loadMesh runs the package's mesh importer, an imported executable target; Image::save
-    # loads the package's OpenImageIO module, an imported module target, for an EXR.
+    # loadMesh runs the package's mesh importer, an imported executable target, and Image::save
+    # loads the package's OpenImageIO module for an EXR: Gz::io finds both through the package
+    # (GzConfig.cmake), wherever its prefix was moved; the importer's path is passed to check it.
     target_compile_definitions(gz_consumer_io PRIVATE GZ_CONSUMER_IO=1
-        GZ_CONSUMER_IMPORTER="$<TARGET_FILE:Gz::import>"
-        GZ_CONSUMER_OIIO_MODULE="$<TARGET_FILE:Gz::image_oiio>")
+        GZ_CONSUMER_IMPORTER="$<TARGET_FILE:Gz::import>")
     target_compile_options(gz_consumer_io PRIVATE -Wall -Wextra)
     target_link_libraries(gz_consumer_io PRIVATE Gz::io)
 endif()

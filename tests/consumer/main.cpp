@@ -178,9 +178,9 @@ void facade(const char* savePath) {
 
 #ifdef GZ_CONSUMER_IO
     // Gz::io: the frame written as a PNG (Gz's own encoder) and as an EXR (OpenImageIO, in the
-    // package's module). This program is not installed beside the module (<prefix>/lib/gz), so
-    // it is told where that is (CMakeLists.txt passes $<TARGET_FILE:Gz::image_oiio>).
-    setenv("GZ_OIIO_MODULE", GZ_CONSUMER_OIIO_MODULE, 0);
+    // package's module). This program is not installed beside the module (<prefix>/lib/gz) and
+    // nothing points it there: the package it was built against tells Gz::io where it is.
+    unsetenv("GZ_OIIO_MODULE");
     const std::filesystem::path path =
         savePath ? savePath : std::filesystem::temp_directory_path() / "gz_consumer_triangle.png";
     std::filesystem::path exr = path;
@@ -207,11 +207,12 @@ void meshImport() {
     const std::filesystem::path path =
         std::filesystem::temp_directory_path() / "gz_consumer_square.obj";
     std::ofstream(path) << "v -1 -1 0\nv 1 -1 0\nv 1 1 0\nv -1 1 0\nf 1 2 3\nf 1 3 4\n";
-    // This program is not installed next to the package's importer, so it is told where that
-    // is (CMakeLists.txt passes $<TARGET_FILE:Gz::import>).
-    gz::io::ImportOptions options;
-    options.importer = GZ_CONSUMER_IMPORTER;
-    const gz::Mesh mesh = gz::io::loadMesh(path.string(), {0.5f, 0.25f, 1.f, 1.f}, options);
+    // This program is not installed next to the package's importer and nothing points it there:
+    // the package it was built against tells loadMesh where it is (CMakeLists.txt passes
+    // $<TARGET_FILE:Gz::import> only to check that).
+    unsetenv("GZ_IMPORTER");
+    check(gz::io::importerPath() == GZ_CONSUMER_IMPORTER, "loadMesh finds the package's importer");
+    const gz::Mesh mesh = gz::io::loadMesh(path.string(), {0.5f, 0.25f, 1.f, 1.f});
     std::filesystem::remove(path);
     check(mesh.vertexCount() == 4 && mesh.triangleCount() == 2, "loadMesh: 4 vertices, 2 faces");
     check(!mesh.a.empty() && mesh.r[0] == 0.5f && mesh.b[0] == 1.f,

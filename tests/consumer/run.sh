@@ -41,11 +41,13 @@ cmp -s "$tmp/cli/out/square.png" "$tmp/cli/ref/square.png" ||
     fail "the installed gzrender's PNG differs from the build's"
 echo "consumer: installed gzrender imported square.obj and wrote PNG, EXR and TIFF"
 
-# The consumer is built like the installed Gz (Release vs RelWithDebInfo ...); it is tiny.
+# The consumer is built like the installed Gz (Release vs RelWithDebInfo ...); it is tiny. It is
+# built against the moved prefix, whose importer and module it must find through the package
+# alone: the prefix Gz was configured with holds neither.
 type="$(sed -n 's/^CMAKE_BUILD_TYPE:[A-Z]*=//p' "$build/CMakeCache.txt")"
-cmake -S "$root/tests/consumer" -B "$tmp/build" -DCMAKE_PREFIX_PATH="$tmp/prefix" \
+cmake -S "$root/tests/consumer" -B "$tmp/build" -DCMAKE_PREFIX_PATH="$tmp/moved" \
       -DCMAKE_BUILD_TYPE="${type:-Release}"
 cmake --build "$tmp/build" -j"$(nproc)"
 "$tmp/build/gz_consumer"
-"$tmp/build/gz_consumer_io" "$tmp/triangle.png"
+env -u GZ_IMPORTER -u GZ_OIIO_MODULE "$tmp/build/gz_consumer_io" "$tmp/triangle.png"
 echo "consumer: OK (Gz installed from $build)"

@@ -31,9 +31,11 @@ class Image {
     // PNG, BMP, TGA, JPEG and PPM are encoded by Gz itself (as OpenImageIO 2.4 encodes them);
     // the other formats by OpenImageIO, in the gz_image_oiio module that the first such save
     // loads: $GZ_OIIO_MODULE, else gz_image_oiio.so in the running program's folder, else
-    // ../<libdir>/gz/ from there (as `cmake --install` lays it out beside bin/), else where Gz was
-    // configured to be installed. Without the module those saves fail with a gz::Error that
-    // names the file, the format and where the module was looked for.
+    // ../<libdir>/gz/ from there (as `cmake --install` lays it out beside bin/), else, in a
+    // program built against the installed package (find_package(Gz)), the package's own module
+    // wherever its prefix is, else where Gz was configured to be installed. Without the module
+    // those saves fail with a gz::Error that names the file, the format and where the module
+    // was looked for.
     void save(const std::string& path) const;
 
   private:

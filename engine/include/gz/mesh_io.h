@@ -87,11 +87,11 @@ struct ImportWarning {
 // Where and within which limits loadMesh runs the importer.
 struct ImportOptions {
     // The gz_import program. Empty: $GZ_IMPORTER when set, else gz_import in the running
-    // program's folder, else ../libexec/gz/gz_import from there, else the one `cmake --install`
-    // puts in CMAKE_INSTALL_PREFIX/libexec/gz as configured when Gz was built. A program that
-    // ships should install gz_import with itself (e.g. `install(PROGRAMS
-    // $<TARGET_FILE:Gz::import> DESTINATION libexec/gz)` beside bin/); a program run where it
-    // is built may pass $<TARGET_FILE:Gz::import> itself (the package's imported target).
+    // program's folder, else ../libexec/gz/gz_import from there, else, in a program built
+    // against the installed package (find_package(Gz)), the package's own gz_import wherever its
+    // prefix is, else the one `cmake --install` puts in CMAKE_INSTALL_PREFIX/libexec/gz as
+    // configured when Gz was built. A program that ships should install gz_import with itself
+    // (e.g. `install(PROGRAMS $<TARGET_FILE:Gz::import> DESTINATION libexec/gz)` beside bin/).
     std::string importer;
     // Wall-clock limit on one import, in seconds; 0: 30 s plus 1 s per MB of file. The importer
     // is killed when it passes.

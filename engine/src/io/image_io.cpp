@@ -2,6 +2,7 @@
 // (image_write.h), every other format through OpenImageIO in the gz_image_oiio module
 // (image_oiio.h), loaded on first use (part of Gz::io).
 #include "io/image_io.h"
+#include "io/package_paths.h"
 
 #include "io/image_oiio.h"
 #include "io/image_write.h"
@@ -89,6 +90,7 @@ std::vector<fs::path> moduleCandidates() {
         all.push_back(folder / kModuleName);
         all.push_back((folder / ".." / GZ_OIIO_MODULE_RELATIVE).lexically_normal());
     }
+    if (*packageOiioModule()) all.push_back(packageOiioModule());
     if (*GZ_OIIO_MODULE_INSTALLED) all.push_back(GZ_OIIO_MODULE_INSTALLED);
     return all;
 }

@@ -4,6 +4,7 @@
 
 #include "io/assimp_import.h"
 #include "io/import_process.h"
+#include "io/package_paths.h"
 #include "io/tris.h"
 
 #include <algorithm>
@@ -633,6 +634,7 @@ std::string importerPath(const ImportOptions& options) {
              {folder / kImporterName, folder / ".." / "libexec" / "gz" / kImporterName})
             if (isProgram(p)) return p.lexically_normal().string();
     }
+    if (*packageImporter() && isProgram(packageImporter())) return packageImporter();
     if (*GZ_IMPORTER_INSTALLED && isProgram(GZ_IMPORTER_INSTALLED)) return GZ_IMPORTER_INSTALLED;
     return "";
 }
