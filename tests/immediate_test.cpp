@@ -240,6 +240,11 @@ TEST(ImmediateQueues, AnIncompleteLastTriangleIsAnErrorAndDrawsNothing) {
             for (int i = 0; i < 5; ++i) gz.addVertex({float(i % 3) - 1, float(i % 2), 0});
         },
         "end: 5 vertices are not whole triangles (2 left over)");
+    expectBatchRejected(
+        [](gz::Gz& gz) {
+            gz.addVertex({0, 0, 0});
+        },
+        "end: 1 vertex is not a whole triangle (1 left over)");
 }
 
 TEST(ImmediateMisuse, CallsOutsideBeginEndAndNestedBeginAreErrors) {

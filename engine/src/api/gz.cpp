@@ -277,8 +277,32 @@ void pairQueue(const std::vector<float>& queue, const char* what, size_t n,
                const std::array<std::vector<float>*, K>& planes) {
     const size_t entries = queue.size() / K;
     if (entries != n && entries > 1)
-        throw Error("end: " + std::to_string(n) + " vertices are not whole triangles (" +
-                    std::to_string(n % 3) + " left over)");
+        throw Error("end: " + std::to_string(n) + (n == 1 ? " vertex" : " vertices") + " but " +
+                    std::to_string(entries) + " " + what + "s (expected " + std::to_string(n) +
+                    ", 1 or none)");
+    for (size_t k = 0; k < K; ++k) {
+        std::vector<float>& plane = *planes[k];
+        if (entries == n) {
+            plane.resize(n);
+            for (size_t i = 0; i < n; ++i) plane[i] = queue[i * K + k];
+        } else {
+            plane.assign(n, entries == 1 ? queue[k] : fallback[k]);
+        }
+    }
+}
+} // namespace
+
+void Gz::end() {
+    if (!impl_->inBegin) throw Error("end without begin");
+    impl_->inBegin = false;
+    Mesh batch = std::move(impl_->batch);
+    impl_->batch = Mesh{};
+    const size_t n = batch.vertexCount();
+    if (impl_->primitive == GZ_TRIANGLES && n % 3 != 0)
+        throw Error(
+            "end: " + std::to_string(n) +
+            (n == 1 ? " vertex is not a whole triangle (" : " vertices are not whole triangles (") +
+            std::to_string(n % 3) + " left over)");
     pairQueue<3>(impl_->normalQueue, "normal", n, {0.f, 0.f, 1.f},
                  {&batch.nx, &batch.ny, &batch.nz});
     pairQueue<4>(impl_->colorQueue, "color", n, {1.f, 1.f, 1.f, 1.f},
