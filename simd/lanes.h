@@ -3,12 +3,13 @@
 // Include this only from a kernels_<isa>.cpp, after defining
 //   GZ_ISA         the namespace to build in (avx2, sse2 or avx512),
 //   GZ_ISA_FMA     1 when the ISA has fused multiply-add, and
-//   GZ_ISA_AVX512  1 for the AVX-512 build (kernels_avx512.cpp: lighting only).
+//   GZ_ISA_AVX512  1 for the AVX-512 build (kernels_avx512.cpp).
 // It defines, in namespace gz::GZ_ISA:
 //   Wide    xsimd lanes: 8 floats under AVX2+FMA, 4 under the SSE2 baseline (not in the
 //           AVX-512 build: its xsimd AVX2 instantiations would be built with other flags
 //           than the AVX2 build's, and the linker keeps one copy of each);
-//   Wide16  (AVX-512 build only) 16 floats, for the loops that light packed fragments;
+//   Wide16  (AVX-512 build only) 16 floats, the same vocabulary as Wide;
+//   Twice<Wide> (AVX2 build) 16 lanes from two 8-lane halves: the 16-lane algorithm on AVX2;
 //   Scalar  1 lane: float, int32_t, bool. In the AVX-512 build its reciprocal estimates are
 //           the 14-bit ones of AVX-512, as Wide16's.
 // Both expose the same names with the same semantics, operation for operation, so a kernel
@@ -67,6 +68,14 @@ template <class A> struct XsimdLanes {
     static I loadI(const int32_t* p) { return I::load_aligned(p); }
     static void store(float* p, F v) { v.store_aligned(p); }
     static void storeu(float* p, F v) { v.store_unaligned(p); }
+    // The least lane (lanes holding NaN are left out: callers keep them out).
+    static float hmin(F v) {
+        alignas(64) float lanes[size];
+        v.store_aligned(lanes);
+        float m = lanes[0];
+        for (int j = 1; j < size; ++j) m = lanes[j] < m ? lanes[j] : m;
+        return m;
+    }
 };
 
 #if !GZ_ISA_AVX512
@@ -246,6 +255,10 @@ template <class H> struct Twice {
     static I loadI(const int32_t* p) { return {H::loadI(p), H::loadI(p + H::size)}; }
     static void store(float* p, F v) { H::store(p, v.lo), H::store(p + H::size, v.hi); }
     static void storeu(float* p, F v) { H::storeu(p, v.lo), H::storeu(p + H::size, v.hi); }
+    static float hmin(F v) {
+        const float lo = H::hmin(v.lo), hi = H::hmin(v.hi);
+        return hi < lo ? hi : lo;
+    }
 
     static F madd(F a, F b, F c) { return {H::madd(a.lo, b.lo, c.lo), H::madd(a.hi, b.hi, c.hi)}; }
     static F nmadd(F a, F b, F c) {
@@ -368,6 +381,7 @@ struct Scalar {
     static I loadI(const int32_t* p) { return *p; }
     static void store(float* p, F v) { *p = v; }
     static void storeu(float* p, F v) { *p = v; }
+    static float hmin(F v) { return v; }
 
     static F madd(F a, F b, F c) {
 #if GZ_ISA_FMA

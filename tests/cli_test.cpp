@@ -85,9 +85,9 @@ std::map<std::string, std::string> parseFlatJson(const std::string& s) {
 bool cpuRuns(const std::string& isa) {
     __builtin_cpu_init();
     const bool avx2 = __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma");
-    return isa == "avx2"     ? avx2
-           : isa == "avx512" ? avx2 && __builtin_cpu_supports("avx512f")
-                             : true;
+    return isa == "avx2" || isa == "avx2x16" ? avx2
+           : isa == "avx512"                 ? avx2 && __builtin_cpu_supports("avx512f")
+                                             : true;
 }
 
 class Cli : public gzcli::GzrenderTest {
@@ -231,7 +231,7 @@ TEST_F(Cli, EveryIsaValue) {
                                               "draw " GZ_DATA_DIR "/teapot.tris\n"
                                               "save a.ppm\n");
     std::map<std::string, std::string> images;
-    for (const std::string isa : {"auto", "avx512", "avx2", "baseline"}) {
+    for (const std::string isa : {"auto", "avx512", "avx2", "avx2x16", "baseline"}) {
         const Result r = run({s, "--isa", isa, "--out-dir", (dir_ / isa).string()});
         const bool runs = isa == "auto" || isa == "baseline" || cpuRuns(isa);
         if (!runs) {
@@ -246,6 +246,8 @@ TEST_F(Cli, EveryIsaValue) {
     EXPECT_TRUE(images["auto"] == images[best]) << "auto renders unlike " << best;
     if (images.count("avx2")) {
         EXPECT_TRUE(images["baseline"] != images["avx2"]) << "--isa did not reach the kernels";
+        // 16 lanes from two AVX2 halves compute what 8 AVX2 lanes compute.
+        EXPECT_TRUE(images["avx2x16"] == images["avx2"]) << "avx2x16 renders unlike avx2";
     }
 }
 

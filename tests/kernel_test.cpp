@@ -1,10 +1,13 @@
 // Lane-vs-scalar: every kernel, at every ISA level this CPU runs, must give the same bits at
 // its wide width as its 1-lane scalar twin, over random and edge-case inputs.
+#include <gz/image.h>
+
 #include "pipeline/kernels.h"
-#include "reference/reference.h"
 #include "pipeline/setup.h"
-#include "simd/cpu.h"
 #include "pipeline/soa.h"
+#include "pipeline/uninitialized.h"
+#include "reference/reference.h"
+#include "simd/cpu.h"
 
 #include <gtest/gtest.h>
 
@@ -32,6 +35,9 @@ std::vector<IsaKernels> isaLevels() {
     if (simd::cpuHasAvx2Fma()) v.push_back({"avx2", &avx2::wideKernels(), &avx2::scalarKernels()});
     if (isaSupported(Isa::Avx512))
         v.push_back({"avx512", &avx512::wideKernels(), &avx512::scalarKernels()});
+    // The 16-lane algorithm from two AVX2 halves, against the AVX2 scalar twin.
+    if (simd::cpuHasAvx2Fma())
+        v.push_back({"avx2x16", &avx2::twiceKernels(), &avx2::scalarKernels()});
     return v;
 }
 
@@ -176,20 +182,6 @@ TEST(ShadeKernel, WideEqualsScalarBitForBit) {
             }
 }
 
-// The 16-lane algorithm from two AVX2 halves computes what the AVX2 scalar twin computes.
-TEST(ShadeKernel, SixteenLanesFromTwoHalvesEqualTheScalarTwin) {
-    if (!simd::cpuHasAvx2Fma()) GTEST_SKIP() << "no AVX2";
-    const Fragments f = makeFragments(5, 4099, true);
-    for (const ShadeCase& c : shadeCases())
-        for (bool persp : {false, true}) {
-            std::vector<float> wide = runShade(avx2::twiceKernels(), f, c, persp);
-            std::vector<float> scalar = runShade(avx2::scalarKernels(), f, c, persp);
-            const size_t i = firstDifference(wide, scalar);
-            EXPECT_EQ(i, wide.size())
-                << " s=" << c.s << " persp=" << persp << " first differing output " << i;
-        }
-}
-
 // Both widths against the double-precision reference. The kernel's pow is exp2(s log2 x) with
 // polynomials good to ~1e-7 relative, or repeated squaring for whole s ((s-1) 2^-24 relative),
 // so the error bound grows with s: 1e-6 * (1 + s) absolute per term, and there are up to 2
@@ -245,11 +237,7 @@ TEST(VertexKernel, WideEqualsScalarBitForBit) {
     float mvp[16], mv[16], nrm[9];
     for (int i = 0; i < 16; ++i) mvp[i] = u(rng), mv[i] = u(rng);
     for (int i = 0; i < 9; ++i) nrm[i] = u(rng);
-    std::vector<IsaKernels> levels = isaLevels();
-    // The 16-lane vertex stage from two AVX2 halves, against the AVX2 scalar twin.
-    if (simd::cpuHasAvx2Fma())
-        levels.push_back({"avx2x16", &avx2::twiceKernels(), &avx2::scalarKernels()});
-    for (const IsaKernels& isa : levels)
+    for (const IsaKernels& isa : isaLevels())
         for (bool light : {false, true})
             for (bool persp : {false, true}) {
                 std::vector<float> outs[2];
@@ -281,45 +269,94 @@ TEST(VertexKernel, WideEqualsScalarBitForBit) {
             }
 }
 
-// A tile rendered by both widths from the same triangles and the same prior contents.
-struct TileRun {
-    std::vector<StampData> stamps;
-    uint64_t written;
+// A tile's buffers (raster.h): depth and color, pair-major, the color in one of the formats.
+struct TileBuffers {
+    ColorFormat format = ColorFormat::Rgba32F;
+    std::vector<float, Uninitialized<float>> depth, color; // aligned for every lane type
+
+    TileBuffers(ColorFormat f, float d, const float rgba[4]) : format(f) {
+        depth.assign(limits::kPixelsPerTile, d);
+        color.resize(limits::kPairsPerTile * colorFloatsPerPair(f));
+        for (int y = 0; y < limits::kTileSize; ++y)
+            for (int x = 0; x < limits::kTileSize; ++x) setColor(x, y, rgba);
+    }
+    static size_t at(int x, int y) {
+        return size_t(y / limits::kPairH * limits::kPairsPerTileRow + x / limits::kPairW) *
+                   limits::kPairSize +
+               size_t(limits::kPairLane.lane[y % limits::kPairH][x % limits::kPairW]);
+    }
+    float& d(int x, int y) { return depth[at(x, y)]; }
+    float d(int x, int y) const { return depth[at(x, y)]; }
+    // Channel c of pixel (x, y): RGBA32F's float, or RGBA8's byte as a float.
+    float c(int x, int y, int ch) const {
+        const size_t i = at(x, y);
+        if (format == ColorFormat::Rgba32F)
+            return color[i / limits::kPairSize * 4 * limits::kPairSize +
+                         size_t(ch) * limits::kPairSize + i % limits::kPairSize];
+        return float((std::bit_cast<uint32_t>(color[i]) >> (8 * ch)) & 0xff);
+    }
+    void setColor(int x, int y, const float rgba[4]) {
+        const size_t i = at(x, y);
+        if (format == ColorFormat::Rgba32F) {
+            for (int ch = 0; ch < 4; ++ch)
+                color[i / limits::kPairSize * 4 * limits::kPairSize +
+                      size_t(ch) * limits::kPairSize + i % limits::kPairSize] = rgba[ch];
+            return;
+        }
+        uint32_t w = 0;
+        for (int ch = 0; ch < 4; ++ch) w |= uint32_t(toUnorm8(rgba[ch])) << (8 * ch);
+        color[i] = std::bit_cast<float>(w);
+    }
+    bool operator==(const TileBuffers& o) const {
+        return format == o.format && depth.size() == o.depth.size() &&
+               std::memcmp(depth.data(), o.depth.data(), depth.size() * sizeof(float)) == 0 &&
+               std::memcmp(color.data(), o.color.data(), color.size() * sizeof(float)) == 0;
+    }
 };
 
 constexpr float kClearRgba[4] = {0.125f, 0.25f, 0.375f, 0.5f}, kClearDepth = -3.f;
+constexpr float kInitial[4] = {0.25f, 0.25f, 0.25f, 0.25f};
 
-// `lazy`: the LazyPlane bits the kernel fills with kClearRgba and kClearDepth first.
-TileRun runTile(const Kernels& k, const TriList& tris, const DrawStateK& ds,
-                const std::vector<StampData>& initial, int frameW, int frameH, uint8_t lazy = 0,
-                bool keepHidden = false) {
-    TileRun run{initial, 0};
-    std::vector<const TriSetup*> order(tris.size());
-    for (size_t i = 0; i < order.size(); ++i) order[i] = &tris[i];
-    TileJob job{run.stamps.data(),
-                0,
-                0,
+struct TileRun {
+    TileBuffers tile;
+    FragmentCounts counts;
+};
+
+// Renders `tris` (in order) into a copy of `initial`, the tile at (x0, y0) of a frameW x frameH
+// frame; `lazy`: the LazyPlane bits the kernel fills with kClearRgba and kClearDepth first.
+TileRun runTile(const Kernels& k, const std::vector<const TriSetup*>& order,
+                const DrawStateK* states, const TileBuffers& initial, int frameW, int frameH,
+                uint8_t lazy = 0, bool keepHidden = false, int x0 = 0, int y0 = 0) {
+    TileRun run{initial, {}};
+    TileJob job{run.tile.depth.data(),
+                run.tile.color.data(),
+                initial.format,
+                x0,
+                y0,
                 frameW,
                 frameH,
                 order.data(),
                 order.size(),
-                &ds,
+                states,
                 lazy,
                 {kClearRgba[0], kClearRgba[1], kClearRgba[2], kClearRgba[3]},
                 kClearDepth,
                 keepHidden};
     simd::FlushDenormals ftz;
-    run.written = k.renderTile(job).written;
+    run.counts = k.renderTile(job);
     return run;
 }
 
-bool sameStamps(const std::vector<StampData>& a, const std::vector<StampData>& b) {
-    return std::memcmp(a.data(), b.data(), a.size() * sizeof(StampData)) == 0;
+std::vector<const TriSetup*> inOrder(const TriList& tris) {
+    std::vector<const TriSetup*> order(tris.size());
+    for (size_t i = 0; i < order.size(); ++i) order[i] = &tris[i];
+    return order;
 }
 
 // Random triangles in clip space (some crossing the near plane, the frame edges, the guard band)
-// with random varyings, through the shared setup into one 64x64 tile.
-TriList randomTriangles(uint32_t seed, int count, int frameW, int frameH) {
+// with random varyings, through the shared setup into one 64x64 tile, keeping `varyings`.
+TriList randomTriangles(uint32_t seed, int count, int frameW, int frameH,
+                        int varyings = kVaryings) {
     std::mt19937 rng(seed);
     std::uniform_real_distribution<float> u(-1.3f, 1.3f), c(0.f, 1.f);
     const size_t n = size_t(count) * 3;
@@ -335,7 +372,9 @@ TriList randomTriangles(uint32_t seed, int count, int frameW, int frameH) {
     const float* ptrs[kVertexOut];
     for (int p = 0; p < kVertexOut; ++p) ptrs[p] = planes[p].data();
     TriList tris;
-    setupTriangles(ptrs, nullptr, 0, size_t(count), {frameW, frameH, 0}, tris);
+    tris.clear(varyings);
+    setupTriangles(ptrs, nullptr, 0, size_t(count), {frameW, frameH, 0, varyings}, tris);
+    tris.link();
     return tris;
 }
 
@@ -347,41 +386,79 @@ std::vector<DrawStateK> drawStates(const ShadeParams& sp) {
     return v;
 }
 
+constexpr ColorFormat kFormats[2] = {ColorFormat::Rgba32F, ColorFormat::Rgba8};
+
 TEST(RasterKernel, WideEqualsScalarOnRandomTriangles) {
     LightK lights[2] = {{0, 1, 0, 0.3f, 0.03f, 0.03f, 0.6f, 0.06f, 0.06f},
                         {0.6f, 0, 0.8f, 0.03f, 0.3f, 0.03f, 0.06f, 0.6f, 0.06f}};
     const ShadeParams sp{lights, 2, 0.1f, 12.f};
-    // Frames inside one tile: 61x58, where stamps straddle the right and bottom borders (the
-    // kernel steps the border half-planes too), and 60x58, where none does (the three edges
-    // alone; pixels past the borders are still in the tile).
-    for (const auto& [W, H] : {std::pair{61, 58}, std::pair{60, 58}}) {
-        const TriList tris = randomTriangles(4, 300, W, H);
-        ASSERT_GT(tris.size(), 200u);
-        std::vector<StampData> initial(limits::kStampsPerTile);
-        for (StampData& s : initial)
-            for (int k = 0; k < 8; ++k) s.d[k] = -1.f, s.r[k] = s.g[k] = s.b[k] = s.a[k] = 0.25f;
-        for (const IsaKernels& isa : isaLevels())
+    // Frames inside one tile: 61x58, where pairs straddle the right border (the kernel steps
+    // the border half-planes too), 60x57, where they straddle the bottom one, and 56x58, where
+    // none does (the three edges alone; pixels past the borders are still in the tile).
+    for (const auto& [W, H] : {std::pair{61, 58}, std::pair{60, 57}, std::pair{56, 58}})
+        for (const ColorFormat format : kFormats) {
+            const TileBuffers initial(format, -1.f, kInitial);
+            for (const IsaKernels& isa : isaLevels())
+                for (const DrawStateK& ds : drawStates(sp)) {
+                    const TriList tris =
+                        randomTriangles(4, 300, W, H, varyingsFor(ds.mode, ds.perspective));
+                    ASSERT_GT(tris.size(), 200u);
+                    const auto order = inOrder(tris);
+                    const TileRun wide = runTile(*isa.wide, order, &ds, initial, W, H);
+                    const TileRun scalar = runTile(*isa.scalar, order, &ds, initial, W, H);
+                    EXPECT_GT(wide.counts.written, 1000u);
+                    EXPECT_EQ(wide.counts.written, scalar.counts.written) << isa.name;
+                    EXPECT_EQ(wide.counts.lit, scalar.counts.lit) << isa.name;
+                    EXPECT_TRUE(wide.tile == scalar.tile)
+                        << isa.name << " " << W << "x" << H << " mode=" << int(ds.mode)
+                        << " depth=" << ds.depthTest << " persp=" << ds.perspective
+                        << " rgba8=" << (format == ColorFormat::Rgba8);
+                    // Pixels past the frame's borders keep what they held.
+                    for (int y = 0; y < limits::kTileSize; ++y)
+                        for (int x = 0; x < limits::kTileSize; ++x) {
+                            if (x < W && y < H) continue;
+                            ASSERT_EQ(wide.tile.c(x, y, 0), initial.c(x, y, 0))
+                                << isa.name << " pixel " << x << "," << y;
+                            ASSERT_EQ(wide.tile.d(x, y), -1.f)
+                                << isa.name << " pixel " << x << "," << y;
+                        }
+                }
+        }
+}
+
+// An RGBA8 frame stores each color the way an 8-bit file stores it: the RGBA32F tile of the same
+// triangles, rounded by toUnorm8, byte for byte; the depths are the same bits.
+TEST(RasterKernel, Rgba8TilesHoldTheRoundedRgba32FColors) {
+    LightK lights[2] = {{0, 1, 0, 0.9f, 0.5f, 0.3f, 0.9f, 0.7f, 0.5f},
+                        {0.6f, 0, 0.8f, 0.4f, 0.9f, 0.2f, 0.6f, 0.9f, 0.6f}};
+    const ShadeParams sp{lights, 2, 0.3f, 7.f};
+    const int W = 61, H = 57;
+    for (const IsaKernels& isa : isaLevels())
+        for (const Kernels* k : {isa.wide, isa.scalar})
             for (const DrawStateK& ds : drawStates(sp)) {
-                TileRun wide = runTile(*isa.wide, tris, ds, initial, W, H);
-                TileRun scalar = runTile(*isa.scalar, tris, ds, initial, W, H);
-                EXPECT_GT(wide.written, 1000u);
-                EXPECT_EQ(wide.written, scalar.written) << isa.name;
-                EXPECT_TRUE(sameStamps(wide.stamps, scalar.stamps))
-                    << isa.name << " " << W << "x" << H << " mode=" << int(ds.mode)
-                    << " depth=" << ds.depthTest << " persp=" << ds.perspective;
-                // Pixels past the frame's borders keep what they held.
-                for (int y = 0; y < limits::kTileSize; ++y)
-                    for (int x = 0; x < limits::kTileSize; ++x) {
-                        if (x < W && y < H) continue;
-                        const StampData& st =
-                            wide.stamps[size_t(y / limits::kStampH) * limits::kStampsPerTileRow +
-                                        x / limits::kStampW];
-                        const int lane = (x % 4 / 2) * 4 + (y % 2) * 2 + x % 2;
-                        ASSERT_EQ(st.r[lane], 0.25f) << isa.name << " pixel " << x << "," << y;
-                        ASSERT_EQ(st.d[lane], -1.f) << isa.name << " pixel " << x << "," << y;
-                    }
+                // Varyings from -0.5 to 1.5: colors below 0 and above 1 are clamped.
+                const TriList tris =
+                    randomTriangles(12, 200, W, H, varyingsFor(ds.mode, ds.perspective));
+                const auto order = inOrder(tris);
+                const TileRun f32 =
+                    runTile(*k, order, &ds, TileBuffers(ColorFormat::Rgba32F, -1, kInitial), W, H);
+                const TileRun u8 =
+                    runTile(*k, order, &ds, TileBuffers(ColorFormat::Rgba8, -1, kInitial), W, H);
+                EXPECT_EQ(std::memcmp(f32.tile.depth.data(), u8.tile.depth.data(),
+                                      f32.tile.depth.size() * sizeof(float)),
+                          0);
+                size_t clamped = 0;
+                for (int y = 0; y < H; ++y)
+                    for (int x = 0; x < W; ++x)
+                        for (int ch = 0; ch < 4; ++ch) {
+                            const float v = f32.tile.c(x, y, ch);
+                            clamped += v < 0.f || v > 1.f;
+                            ASSERT_EQ(u8.tile.c(x, y, ch), float(toUnorm8(v)))
+                                << isa.name << " pixel " << x << "," << y << " channel " << ch
+                                << ": " << v << " mode " << int(ds.mode);
+                        }
+                EXPECT_GT(clamped, 100u);
             }
-    }
 }
 
 // The tile kernel skips the triangles the depth test rejects at every pixel (raster.inl
@@ -441,109 +518,84 @@ TEST(RasterKernel, SkippingHiddenTrianglesChangesNoBit) {
     const float* ptrs[kVertexOut];
     for (int p = 0; p < kVertexOut; ++p) ptrs[p] = planes[p].data();
     TriList tris;
-    setupTriangles(ptrs, nullptr, 0, n / 3, {W, H, 0}, tris);
+    setupTriangles(ptrs, nullptr, 0, n / 3, {W, H, 0, kVaryings}, tris);
+    tris.link();
     ASSERT_GT(tris.size(), 400u);
     for (size_t i = 5; i < tris.size(); ++i) // the occluder's two and the probes in state 0
-        tris[i].state = uint32_t(i % 7 == 0 ? 2 : i % 2);
-    std::vector<const TriSetup*> order(tris.size());
-    for (size_t i = 0; i < order.size(); ++i) order[i] = &tris[i];
+        tris.records[i].state = uint32_t(i % 7 == 0 ? 2 : i % 2);
+    const auto order = inOrder(tris);
     LightK light{0.6f, 0, 0.8f, 0.3f, 0.3f, 0.3f, 0.6f, 0.6f, 0.6f};
     const ShadeParams sp{&light, 1, 0.1f, 12.f};
     const std::vector<DrawStateK> states = {{sp, FragMode::Color, true, false},
                                             {sp, FragMode::Phong, true, true},
                                             {sp, FragMode::Color, false, false}};
-    std::vector<StampData> cleared(limits::kStampsPerTile), drawn(limits::kStampsPerTile);
-    for (size_t s = 0; s < drawn.size(); ++s) {
-        for (int k = 0; k < 8; ++k) {
-            cleared[s].d[k] = -1.f;
-            cleared[s].r[k] = cleared[s].g[k] = cleared[s].b[k] = cleared[s].a[k] = 0.25f;
-        }
-        drawn[s] = cleared[s];
-        if (s % 3 == 0) // some stamps nearer than everything drawn, in every lane
-            for (float& d : drawn[s].d) d = 0.5f;
-    }
+    const TileBuffers cleared(ColorFormat::Rgba32F, -1.f, kInitial);
+    TileBuffers drawn = cleared;
+    for (size_t p = 0; p < size_t(limits::kPairsPerTile); p += 3) // some pairs nearer than all
+        for (int lane = 0; lane < limits::kPairSize; ++lane)
+            drawn.depth[p * limits::kPairSize + size_t(lane)] = 0.5f;
     for (const IsaKernels& isa : isaLevels())
         for (const Kernels* k : {isa.wide, isa.scalar})
-            for (const std::vector<StampData>* initial : {&cleared, &drawn})
+            for (const TileBuffers* initial : {&cleared, static_cast<const TileBuffers*>(&drawn)})
                 for (uint8_t lazy : {uint8_t(0), uint8_t(kLazyDepth)}) {
-                    const auto run = [&](bool keepHidden, std::vector<StampData>& stamps) {
-                        stamps = *initial;
-                        simd::FlushDenormals ftz;
-                        return k->renderTile(TileJob{stamps.data(),
-                                                     X0,
-                                                     Y0,
-                                                     W,
-                                                     H,
-                                                     order.data(),
-                                                     order.size(),
-                                                     states.data(),
-                                                     lazy,
-                                                     {0.25f, 0.25f, 0.25f, 0.25f},
-                                                     -1.f,
-                                                     keepHidden});
-                    };
-                    std::vector<StampData> skipStamps, allStamps;
-                    const FragmentCounts skip = run(false, skipStamps), all = run(true, allStamps);
+                    const TileRun skip =
+                        runTile(*k, order, states.data(), *initial, W, H, lazy, false, X0, Y0);
+                    const TileRun all =
+                        runTile(*k, order, states.data(), *initial, W, H, lazy, true, X0, Y0);
                     const std::string where =
                         std::string(isa.name) + (k == isa.wide ? " wide" : " scalar") +
                         (initial == &drawn ? " drawn" : " cleared") + (lazy ? " lazy" : "");
-                    EXPECT_TRUE(sameStamps(skipStamps, allStamps)) << where;
-                    EXPECT_EQ(skip.written, all.written) << where;
-                    EXPECT_EQ(skip.lit, all.lit) << where;
-                    EXPECT_GT(all.written, 1500u) << where;
-                    EXPECT_EQ(all.skipped, 0u) << where;
-                    EXPECT_GT(skip.skipped, 20u) << where;
+                    EXPECT_TRUE(skip.tile == all.tile) << where;
+                    EXPECT_EQ(skip.counts.written, all.counts.written) << where;
+                    EXPECT_EQ(skip.counts.lit, all.counts.lit) << where;
+                    EXPECT_GT(all.counts.written, 1500u) << where;
+                    EXPECT_EQ(all.counts.skipped, 0u) << where;
+                    EXPECT_GT(skip.counts.skipped, 20u) << where;
                 }
 }
 
-// Phong lighting waits for the end of the tile (raster.inl); rendering the triangles one tile
-// job each, so each one's fragments are lit before the next is drawn, must give the same bits.
-// The triangles mix four draw states (two light sets, Color, no depth test), first
-// interleaved triangle by triangle, then in runs (whole stamps of one state pile up past a
-// StampList's 64), so every flush on a change of state is taken.
-TEST(RasterKernel, DeferredLightingEqualsLightingEachTriangleAtOnce) {
+// The fragment stage shades each pixel once, from its visible triangle, after the whole pass;
+// rendering the triangles one tile job each, so each one's fragments are shaded before the
+// next is drawn, must give the same bits. The triangles mix four draw states (two light sets,
+// Color, no depth test), first interleaved triangle by triangle, then in runs, so every flush
+// of the lighting queue on a change of state is taken.
+TEST(RasterKernel, ShadingTheVisibleEqualsShadingEachTriangleAtOnce) {
     LightK lightsA[2] = {{0, 1, 0, 0.3f, 0.03f, 0.03f, 0.6f, 0.06f, 0.06f},
                          {0.6f, 0, 0.8f, 0.03f, 0.3f, 0.03f, 0.06f, 0.6f, 0.06f}};
     LightK lightB{0, 0, 1, 0.5f, 0.4f, 0.3f, 0.9f, 0.8f, 0.7f};
     const ShadeParams spA{lightsA, 2, 0.1f, 12.f}, spB{&lightB, 1, 0.3f, 2.5f};
     const int W = 60, H = 58;
-    for (bool persp : {false, true}) {
-        const std::vector<DrawStateK> states = {{spA, FragMode::Phong, true, persp},
-                                                {spB, FragMode::Phong, true, persp},
-                                                {spA, FragMode::Color, true, persp},
-                                                {spB, FragMode::Phong, false, persp}};
-        TriList tris = randomTriangles(21, 400, W, H);
-        ASSERT_GT(tris.size(), 250u);
-        for (size_t i = 0; i < tris.size(); ++i)
-            tris[i].state = uint32_t(i < 120 ? i % 4 : (i / 70) % 2);
-        std::vector<StampData> initial(limits::kStampsPerTile);
-        for (StampData& s : initial)
-            for (int k = 0; k < 8; ++k) s.d[k] = -1.f, s.r[k] = s.g[k] = s.b[k] = s.a[k] = 0.25f;
-        const auto job = [&](std::vector<StampData>& stamps, const TriSetup* const* order,
-                             size_t count) {
-            return TileJob{stamps.data(), 0, 0,  W,   H,    order, count,
-                           states.data(), 0, {}, 0.f, false};
-        };
-        std::vector<const TriSetup*> order(tris.size());
-        for (size_t i = 0; i < order.size(); ++i) order[i] = &tris[i];
-        for (const IsaKernels& isa : isaLevels())
-            for (const Kernels* k : {isa.wide, isa.scalar}) {
-                simd::FlushDenormals ftz;
-                std::vector<StampData> deferred = initial, eager = initial;
-                const FragmentCounts all = k->renderTile(job(deferred, order.data(), order.size()));
-                FragmentCounts each{};
-                for (size_t i = 0; i < order.size(); ++i) {
-                    const FragmentCounts c = k->renderTile(job(eager, &order[i], 1));
-                    each.written += c.written;
-                    each.lit += c.lit;
+    for (bool persp : {false, true})
+        for (const ColorFormat format : kFormats) {
+            const std::vector<DrawStateK> states = {{spA, FragMode::Phong, true, persp},
+                                                    {spB, FragMode::Phong, true, persp},
+                                                    {spA, FragMode::Color, true, persp},
+                                                    {spB, FragMode::Phong, false, persp}};
+            // Every record keeps all varyings, whatever its state reads.
+            TriList tris = randomTriangles(21, 400, W, H);
+            ASSERT_GT(tris.size(), 250u);
+            for (size_t i = 0; i < tris.size(); ++i)
+                tris.records[i].state = uint32_t(i < 120 ? i % 4 : (i / 70) % 2);
+            const TileBuffers initial(format, -1.f, kInitial);
+            const auto order = inOrder(tris);
+            for (const IsaKernels& isa : isaLevels())
+                for (const Kernels* k : {isa.wide, isa.scalar}) {
+                    const TileRun all = runTile(*k, order, states.data(), initial, W, H);
+                    TileRun each{initial, {}};
+                    for (size_t i = 0; i < order.size(); ++i) {
+                        const TileRun one = runTile(*k, {order[i]}, states.data(), each.tile, W, H);
+                        each.tile = one.tile;
+                        each.counts.written += one.counts.written;
+                        each.counts.lit += one.counts.lit;
+                    }
+                    EXPECT_TRUE(all.tile == each.tile)
+                        << isa.name << (k == isa.wide ? " wide" : " scalar") << " persp=" << persp;
+                    EXPECT_EQ(all.counts.written, each.counts.written) << isa.name;
+                    EXPECT_GT(all.counts.lit, 1000u) << isa.name;
+                    EXPECT_LT(all.counts.lit, each.counts.lit)
+                        << isa.name << ": overwritten fragments are not lit";
                 }
-                EXPECT_TRUE(sameStamps(deferred, eager))
-                    << isa.name << (k == isa.wide ? " wide" : " scalar") << " persp=" << persp;
-                EXPECT_EQ(all.written, each.written) << isa.name;
-                EXPECT_GT(all.lit, 1000u) << isa.name;
-                EXPECT_LT(all.lit, each.lit) << isa.name << ": overwritten fragments are not lit";
-            }
-    }
+        }
 }
 
 // A tile's lazy planes (TileJob::lazy): stale memory (NaN) in them renders exactly as the
@@ -552,41 +604,42 @@ TEST(RasterKernel, LazyPlanesRenderAsClearedOnes) {
     LightK light{0.6f, 0, 0.8f, 0.3f, 0.3f, 0.3f, 0.6f, 0.6f, 0.6f};
     const ShadeParams sp{&light, 1, 0.1f, 12.f};
     const int W = 61, H = 58;
-    const TriList tris = randomTriangles(9, 16, W, H); // leaves pixels uncovered
-    for (const uint8_t lazy :
-         {uint8_t(kLazyColor), uint8_t(kLazyDepth), uint8_t(kLazyColor | kLazyDepth), uint8_t(0)}) {
-        std::vector<StampData> stale(limits::kStampsPerTile), filled;
-        for (StampData& s : stale)
-            for (int k = 0; k < 8; ++k) {
-                s.d[k] = (lazy & kLazyDepth) ? NAN : -2.f + 0.01f * float(k);
-                const float c = (lazy & kLazyColor) ? NAN : 0.75f;
-                s.r[k] = s.g[k] = s.b[k] = s.a[k] = c;
-            }
-        filled = stale;
-        for (StampData& f : filled)
-            for (int k = 0; k < 8; ++k) {
-                if (lazy & kLazyDepth) f.d[k] = kClearDepth;
-                if (lazy & kLazyColor)
-                    f.r[k] = kClearRgba[0], f.g[k] = kClearRgba[1], f.b[k] = kClearRgba[2],
-                    f.a[k] = kClearRgba[3];
-            }
-        for (const IsaKernels& isa : isaLevels())
-            for (const DrawStateK& ds : drawStates(sp)) {
-                const TileRun wide = runTile(*isa.wide, tris, ds, stale, W, H, lazy);
-                const TileRun scalar = runTile(*isa.scalar, tris, ds, stale, W, H, lazy);
-                const TileRun eager = runTile(*isa.wide, tris, ds, filled, W, H);
-                EXPECT_GT(wide.written, 100u);
-                ASSERT_TRUE(sameStamps(wide.stamps, eager.stamps))
-                    << isa.name << " lazy " << int(lazy) << " mode " << int(ds.mode);
-                ASSERT_TRUE(sameStamps(scalar.stamps, eager.stamps))
-                    << isa.name << " lazy " << int(lazy) << " mode " << int(ds.mode);
-            }
-    }
+    const float stale4[4] = {NAN, NAN, NAN, NAN}, kept4[4] = {0.75f, 0.75f, 0.75f, 0.75f};
+    for (const ColorFormat format : kFormats)
+        for (const uint8_t lazy : {uint8_t(kLazyColor), uint8_t(kLazyDepth),
+                                   uint8_t(kLazyColor | kLazyDepth), uint8_t(0)}) {
+            TileBuffers stale(format, 0.f, (lazy & kLazyColor) ? stale4 : kept4);
+            for (int y = 0; y < limits::kTileSize; ++y)
+                for (int x = 0; x < limits::kTileSize; ++x)
+                    stale.d(x, y) = (lazy & kLazyDepth) ? NAN : -2.f + 0.01f * float(x % 8);
+            if ((lazy & kLazyColor) && format == ColorFormat::Rgba8)
+                for (float& c : stale.color) c = NAN; // not a word the kernel could write
+            TileBuffers filled = stale;
+            for (int y = 0; y < limits::kTileSize; ++y)
+                for (int x = 0; x < limits::kTileSize; ++x) {
+                    if (lazy & kLazyDepth) filled.d(x, y) = kClearDepth;
+                    if (lazy & kLazyColor) filled.setColor(x, y, kClearRgba);
+                }
+            for (const IsaKernels& isa : isaLevels())
+                for (const DrawStateK& ds : drawStates(sp)) {
+                    const TriList tris = randomTriangles(9, 16, W, H); // leaves pixels uncovered
+                    const auto order = inOrder(tris);
+                    const TileRun wide = runTile(*isa.wide, order, &ds, stale, W, H, lazy);
+                    const TileRun scalar = runTile(*isa.scalar, order, &ds, stale, W, H, lazy);
+                    const TileRun eager = runTile(*isa.wide, order, &ds, filled, W, H);
+                    EXPECT_GT(wide.counts.written, 100u);
+                    ASSERT_TRUE(wide.tile == eager.tile)
+                        << isa.name << " lazy " << int(lazy) << " mode " << int(ds.mode);
+                    ASSERT_TRUE(scalar.tile == eager.tile)
+                        << isa.name << " lazy " << int(lazy) << " mode " << int(ds.mode);
+                }
+        }
 }
 
-// Every one of the 256 lane masks of a stamp, made by the depth test: a triangle covering the
-// whole 4x2 frame at depth 0, over a depth buffer that is nearer (+1) on the lanes to keep.
-TEST(RasterKernel, EveryStampMaskWritesExactlyItsLanes) {
+// Every lane mask of each stamp of a pair, made by the depth test: a triangle covering the
+// whole 8x2 frame at depth 0, over a depth buffer that is nearer (+1) on the lanes to keep.
+// The two stamps take different masks (m and m ^ 0xa5), so every 8-bit mask meets each half.
+TEST(RasterKernel, EveryLaneMaskWritesExactlyItsLanes) {
     const float clip[3][4] = {{-1, -1, 0, 1}, {3, -1, 0, 1}, {-1, 3, 0, 1}}; // covers NDC square
     std::vector<std::vector<float>> planes(kVertexOut, std::vector<float>(3));
     for (int v = 0; v < 3; ++v) {
@@ -596,30 +649,35 @@ TEST(RasterKernel, EveryStampMaskWritesExactlyItsLanes) {
     const float* ptrs[kVertexOut];
     for (int p = 0; p < kVertexOut; ++p) ptrs[p] = planes[p].data();
     TriList tris;
-    setupTriangles(ptrs, nullptr, 0, 1, {4, 2, 0}, tris);
+    setupTriangles(ptrs, nullptr, 0, 1, {8, 2, 0, kVaryings}, tris);
+    tris.link();
     ASSERT_EQ(tris.size(), 1u);
+    const auto order = inOrder(tris);
     LightK light{0, 0, 1, 0.5f, 0.5f, 0.5f, 0.5f, 0.5f, 0.5f};
     const ShadeParams sp{&light, 1, 0.1f, 5.f};
+    const float seven[4] = {7.f, 7.f, 7.f, 7.f};
     for (const IsaKernels& isa : isaLevels())
         for (const DrawStateK& ds : drawStates(sp)) {
             if (!ds.depthTest) continue;
-            for (unsigned mask = 0; mask < 256; ++mask) {
-                std::vector<StampData> initial(limits::kStampsPerTile);
-                for (int k = 0; k < 8; ++k) {
-                    initial[0].d[k] = (mask >> k) & 1 ? -1.f : 1.f; // -1: behind, the lane passes
-                    initial[0].r[k] = initial[0].g[k] = initial[0].b[k] = initial[0].a[k] = 7.f;
-                }
-                TileRun wide = runTile(*isa.wide, tris, ds, initial, 4, 2);
-                TileRun scalar = runTile(*isa.scalar, tris, ds, initial, 4, 2);
-                ASSERT_EQ(wide.written, unsigned(std::popcount(mask)))
+            for (unsigned m = 0; m < 256; ++m) {
+                const unsigned mask = m | (m ^ 0xa5u) << 8;
+                TileBuffers initial(ColorFormat::Rgba32F, 1.f, seven);
+                for (int lane = 0; lane < limits::kPairSize; ++lane)
+                    initial.depth[size_t(lane)] = (mask >> lane) & 1 ? -1.f : 1.f; // -1 passes
+                const TileRun wide = runTile(*isa.wide, order, &ds, initial, 8, 2);
+                const TileRun scalar = runTile(*isa.scalar, order, &ds, initial, 8, 2);
+                ASSERT_EQ(wide.counts.written, unsigned(std::popcount(mask)))
                     << isa.name << " mask " << mask;
-                ASSERT_TRUE(sameStamps(wide.stamps, scalar.stamps)) << isa.name << " mask " << mask;
-                for (int k = 0; k < 8; ++k) {
-                    const bool kept = (mask >> k) & 1;
-                    ASSERT_EQ(wide.stamps[0].r[k] == 7.f, !kept)
-                        << "mask " << mask << " lane " << k;
-                    ASSERT_EQ(wide.stamps[0].d[k] == 0.f, kept) << "mask " << mask << " lane " << k;
-                }
+                ASSERT_TRUE(wide.tile == scalar.tile) << isa.name << " mask " << mask;
+                for (int y = 0; y < 2; ++y)
+                    for (int x = 0; x < 8; ++x) {
+                        const int lane = limits::kPairLane.lane[y][x];
+                        const bool kept = (mask >> lane) & 1;
+                        ASSERT_EQ(wide.tile.c(x, y, 0) == 7.f, !kept)
+                            << "mask " << mask << " lane " << lane;
+                        ASSERT_EQ(wide.tile.d(x, y) == 0.f, kept)
+                            << "mask " << mask << " lane " << lane;
+                    }
             }
         }
 }
@@ -671,12 +729,16 @@ TEST(SetupKernel, LanesGiveTheScalarRecords) {
     for (size_t i = 0; i < n; ++i) indices[i] = uint32_t((i * 7919) % n); // a permutation
     const float* ptrs[kVertexOut];
     for (int p = 0; p < kVertexOut; ++p) ptrs[p] = planes[p].data();
+    // The records but where their varyings are (each list's own array), then the varyings.
     const auto same = [](const TriList& a, const TriList& b) {
-        if (a.size() != b.size()) return false;
-        constexpr size_t bytes = offsetof(TriSetup, state) + sizeof(uint32_t); // not the padding
+        if (a.size() != b.size() || a.varyings.size() != b.varyings.size()) return false;
+        constexpr size_t planes = offsetof(TriSetup, varyings);
         for (size_t i = 0; i < a.size(); ++i)
-            if (std::memcmp(&a[i], &b[i], bytes) != 0) return false;
-        return true;
+            if (std::memcmp(&a[i], &b[i], planes) != 0 || a[i].state != b[i].state ||
+                a[i].varyingCount != b[i].varyingCount)
+                return false;
+        return std::memcmp(a.varyings.data(), b.varyings.data(),
+                           a.varyings.size() * sizeof(float)) == 0;
     };
     const Kernels* lanes = simd::cpuHasAvx2Fma() ? &avx2::wideKernels() : nullptr;
     if (lanes) {
@@ -690,14 +752,17 @@ TEST(SetupKernel, LanesGiveTheScalarRecords) {
             if (k->setup) withLanes.emplace_back(isa.name, k);
     if (!lanes) GTEST_SKIP() << "no kernels set up in lanes on this CPU (AVX2 only)";
     ASSERT_FALSE(withLanes.empty());
-    for (const SetupTarget& target : {SetupTarget{1920, 1080, 5}, SetupTarget{2048, 1024, 5},
-                                      SetupTarget{61, 58, 5}, SetupTarget{8192, 8192, 5}})
+    for (const SetupTarget& target :
+         {SetupTarget{1920, 1080, 5, kVaryings}, SetupTarget{2048, 1024, 5, kVaryings},
+          SetupTarget{61, 58, 5, kVaryings}, SetupTarget{8192, 8192, 5, kVaryings},
+          SetupTarget{1920, 1080, 5, kNx}, SetupTarget{1920, 1080, 5, kEx}})
         for (const auto& [isaName, k] : withLanes)
             for (const uint32_t* idx : {static_cast<const uint32_t*>(nullptr),
                                         static_cast<const uint32_t*>(indices.data())})
                 for (const auto& [first, count] :
                      {std::pair<size_t, size_t>{0, triangles}, {1, 5}, {3, 2}, {5, 7}, {17, 1}}) {
                     TriList want, got;
+                    want.clear(target.varyings), got.clear(target.varyings);
                     setupTriangles(ptrs, idx, first, count, target, want);
                     setupTriangles(*k, ptrs, idx, first, count, target, got);
                     EXPECT_TRUE(same(want, got)) << isaName << " " << target.width << "x"
@@ -727,8 +792,10 @@ TEST(SetupKernel, LanesGiveTheScalarRecords) {
         const size_t count = inside.size() / 3;
         ASSERT_GT(count, triangles / 10);
         TriList want;
-        setupTriangles(ptrs, inside.data(), 0, count, {1920, 1080, 5}, want);
-        TriList got(count);
+        setupTriangles(ptrs, inside.data(), 0, count, {1920, 1080, 5, kVaryings}, want);
+        TriList got;
+        got.records.resize(count);
+        got.varyings.resize(count * 3 * kVaryings);
         SetupJob job{{ptrs[kOutCx], ptrs[kOutCy], ptrs[kOutCz], ptrs[kOutCw]},
                      {},
                      inside.data(),
@@ -739,12 +806,15 @@ TEST(SetupKernel, LanesGiveTheScalarRecords) {
                      1.0 + 2.0 * limits::kGuardBandPixels / 1920,
                      1.0 + 2.0 * limits::kGuardBandPixels / 1080,
                      5,
-                     got.data()};
+                     kVaryings,
+                     got.records.data(),
+                     got.varyings.data()};
         for (int q = 0; q < kVaryings; ++q) job.varyings[q] = ptrs[kOutVaryings + q];
         const SetupDone done = lanes->setup(job);
         EXPECT_EQ(done.triangles, count) << "the kernel left triangles inside the frustum";
         ASSERT_EQ(done.records, want.size());
-        got.resize(done.records);
+        got.records.resize(done.records);
+        got.varyings.resize(done.records * 3 * kVaryings);
         EXPECT_TRUE(same(want, got));
     }
 }
@@ -790,10 +860,12 @@ TEST(SetupKernel, VaryingDifferencesAreTheRoundedDoubleDifferences) {
     for (const Kernels* k : setups) {
         TriList tris;
         if (k)
-            setupTriangles(*k, ptrs, nullptr, 0, triangles, {64, 64, 0}, tris);
+            setupTriangles(*k, ptrs, nullptr, 0, triangles, {64, 64, 0, kVaryings}, tris);
         else
-            setupTriangles(ptrs, nullptr, 0, triangles, {64, 64, 0}, tris);
+            setupTriangles(ptrs, nullptr, 0, triangles, {64, 64, 0, kVaryings}, tris);
+        tris.link();
         ASSERT_EQ(tris.size(), triangles);
+        constexpr int n = kVaryings;
         size_t swapped = 0, subnormal = 0;
         for (size_t t = 0; t < triangles; ++t) {
             const auto vary = [&](int q, int c) {
@@ -802,18 +874,19 @@ TEST(SetupKernel, VaryingDifferencesAreTheRoundedDoubleDifferences) {
             // The record's vertex 1 is the triangle's 1 or (wound the other way) its 2.
             bool inOrder = true;
             for (int q = 0; q < kVaryings; ++q)
-                inOrder = inOrder && bits(tris[t].d1[q]) == bits(rounded(vary(q, 1), vary(q, 0)));
+                inOrder = inOrder &&
+                          bits(tris[t].varyings[n + q]) == bits(rounded(vary(q, 1), vary(q, 0)));
             const int one = inOrder ? 1 : 2;
             swapped += one == 2;
             for (int q = 0; q < kVaryings; ++q) {
                 const float d1 = rounded(vary(q, one), vary(q, 0));
                 const float d2 = rounded(vary(q, 3 - one), vary(q, 0));
                 subnormal += std::fpclassify(d1) == FP_SUBNORMAL;
-                ASSERT_EQ(bits(tris[t].v0[q]), bits(vary(q, 0))) << t << " " << q;
-                ASSERT_EQ(bits(tris[t].d1[q]), bits(d1))
+                ASSERT_EQ(bits(tris[t].varyings[q]), bits(vary(q, 0))) << t << " " << q;
+                ASSERT_EQ(bits(tris[t].varyings[n + q]), bits(d1))
                     << "triangle " << t << " varying " << q << ": " << vary(q, one) << " - "
                     << vary(q, 0) << (k ? " (lanes)" : " (scalar)");
-                ASSERT_EQ(bits(tris[t].d2[q]), bits(d2))
+                ASSERT_EQ(bits(tris[t].varyings[2 * n + q]), bits(d2))
                     << "triangle " << t << " varying " << q << ": " << vary(q, 3 - one) << " - "
                     << vary(q, 0) << (k ? " (lanes)" : " (scalar)");
             }

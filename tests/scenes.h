@@ -264,7 +264,7 @@ inline gz::Mesh randomMesh(uint32_t seed, int triangles, float spread) {
 
 inline std::vector<gz::Options> allBackends() {
     std::vector<gz::Options> v;
-    for (gz::Isa isa : {gz::Isa::Baseline, gz::Isa::Avx2, gz::Isa::Avx512}) {
+    for (gz::Isa isa : {gz::Isa::Baseline, gz::Isa::Avx2, gz::Isa::Avx512, gz::Isa::Avx2x16}) {
         if (!gz::isaSupported(isa)) continue;
         for (gz::Backend b : {gz::Backend::Simd, gz::Backend::Scalar}) {
             gz::Options o;

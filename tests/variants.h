@@ -27,6 +27,7 @@ inline std::string variantName(const testing::TestParamInfo<Variant>& info) {
 
 inline const Variant kVariants[] = {
     {Backend::Simd, Isa::Avx512}, {Backend::Scalar, Isa::Avx512}, {Backend::Simd, Isa::Avx2},
-    {Backend::Scalar, Isa::Avx2}, {Backend::Simd, Isa::Baseline}, {Backend::Scalar, Isa::Baseline}};
+    {Backend::Scalar, Isa::Avx2}, {Backend::Simd, Isa::Baseline}, {Backend::Scalar, Isa::Baseline},
+    {Backend::Simd, Isa::Avx2x16}}; // (its scalar twin is Avx2's)
 
 } // namespace gz::test

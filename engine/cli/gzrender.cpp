@@ -25,7 +25,7 @@ namespace {
 
 constexpr const char* kUsage =
     "usage: gzrender SCRIPT [--backend simd|scalar] [--threads N] [--out-dir DIR] [--repeat N] "
-    "[--stats] [--quiet] [--isa auto|avx512|avx2|baseline]\n";
+    "[--stats] [--quiet] [--isa auto|avx512|avx2|avx2x16|baseline]\n";
 
 constexpr const char* kHelp =
     "Renders a Gz scene script; each `save` in it writes an image.\n"
@@ -38,8 +38,9 @@ constexpr const char* kHelp =
     "  --quiet                   no progress on stderr (shown only when stderr is a terminal,\n"
     "                            for scripts with several saves or with --repeat); warnings\n"
     "                            of what a mesh import dropped or changed still show\n"
-    "  --isa auto|avx512|avx2|baseline\n"
-    "                            the kernels' instruction set (default: the best this CPU runs)\n"
+    "  --isa auto|avx512|avx2|avx2x16|baseline\n"
+    "                            the kernels' instruction set (default: the best this CPU runs;\n"
+    "                            avx2x16: the 16-lane kernels from two AVX2 halves, for tests)\n"
     "  --help                    this text\n"
     "\n"
     "Exit status: 0 success, 1 bad input or I/O error, 2 usage error.\n";
@@ -130,8 +131,11 @@ Cli parseArgs(int argc, char** argv) {
                 cli.gz.isa = gz::Isa::Avx2;
             else if (v == "baseline")
                 cli.gz.isa = gz::Isa::Baseline;
+            else if (v == "avx2x16")
+                cli.gz.isa = gz::Isa::Avx2x16;
             else
-                throw UsageError("--isa expects auto, avx512, avx2 or baseline, found '" + v + "'");
+                throw UsageError("--isa expects auto, avx512, avx2, avx2x16 or baseline, found '" +
+                                 v + "'");
         } else if (arg == "--threads") {
             cli.gz.threads = parseInt(arg, takeValue(), 0, 1024);
         } else if (arg == "--repeat") {

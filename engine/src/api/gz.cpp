@@ -318,13 +318,13 @@ void Gz::finish() { impl_->finish(); }
 Image Gz::toImage() {
     if (!impl_->st.frameReady) throw Error("toImage before initFrameSize");
     impl_->finish();
-    return impl_->frame.resolve(impl_->arena);
+    return impl_->frame.resolve(*impl_->kernels, impl_->arena);
 }
 
 std::vector<float> Gz::depthImage() {
     if (!impl_->st.frameReady) throw Error("depthImage before initFrameSize");
     impl_->finish();
-    return impl_->frame.resolveDepth(impl_->arena);
+    return impl_->frame.resolveDepth(*impl_->kernels, impl_->arena);
 }
 
 FrameStats Gz::stats() {

@@ -18,7 +18,7 @@ void Bins::release() {
     constexpr size_t kSpareRecords = 2 * size_t(limits::kMaxPendingTriangles);
     for (auto& p : parts_) {
         if (spareRecords_ + p.capacity() > kSpareRecords) continue; // freed with parts_
-        p.clear();
+        p.clear(kVaryings);
         spareRecords_ += p.capacity();
         spare_.push_back(std::move(p));
     }
@@ -37,7 +37,8 @@ uint32_t Bins::addState(const DrawStateK& state, const std::vector<LightK>& ligh
     return uint32_t(states_.size() - 1);
 }
 
-void Bins::binPart(const TriList& part, PartBins& bins) const {
+void Bins::binPart(TriList& part, PartBins& bins) const {
+    part.link();
     // A counting sort by tile: count each tile's entries, then place them in order.
     const size_t tiles = bins_.size();
     bins.start.assign(tiles + 1, 0);

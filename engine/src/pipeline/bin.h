@@ -36,8 +36,9 @@ class Bins {
     // Triangles set up and not yet rendered.
     size_t pending() const { return pending_; }
 
-    // A counting sort of the part's triangles by tile (any thread).
-    void binPart(const TriList& part, PartBins& bins) const;
+    // A counting sort of the part's triangles by tile (any thread); links the part's records
+    // to their varyings first (TriList::link: the part is complete).
+    void binPart(TriList& part, PartBins& bins) const;
     // Takes the parts over (moved, not copied: each parts[p] is left empty, with the capacity of
     // a part rendered before) and merges their bins tile by tile, in parallel, in part order.
     void append(TriList* parts, const PartBins* bins, size_t count, tbb::task_arena& arena);

@@ -32,6 +32,7 @@ bool isaSupported(Isa isa) {
     case Isa::Avx512:
         return simd::cpuHasAvx2Fma() && simd::cpuHasAvx512();
     case Isa::Avx2:
+    case Isa::Avx2x16:
         return simd::cpuHasAvx2Fma();
     default:
         return true;
@@ -54,6 +55,9 @@ const Kernels& kernelsFor(Isa isa, Backend backend) {
     case Isa::Avx2:
         if (!isaSupported(Isa::Avx2)) throw Error("this CPU cannot run the AVX2+FMA kernels");
         return wide ? avx2::wideKernels() : avx2::scalarKernels();
+    case Isa::Avx2x16:
+        if (!isaSupported(Isa::Avx2x16)) throw Error("this CPU cannot run the AVX2+FMA kernels");
+        return wide ? avx2::twiceKernels() : avx2::scalarKernels();
     default:
         return wide ? sse2::wideKernels() : sse2::scalarKernels();
     }
@@ -69,6 +73,8 @@ const char* isaName(Isa isa) {
         return "baseline";
     case Isa::Avx512:
         return "avx512";
+    case Isa::Avx2x16:
+        return "avx2x16";
     default:
         return "auto";
     }

@@ -47,11 +47,11 @@ void DrawDriver::draw(const DrawJob& d, int width, int height, Bins& bins,
         for (int p = 0; p < kVertexOut; ++p) job.out[p] = vout_.plane(p), vo[p] = vout_.plane(p);
         runVertexStage(job, n);
     }
-    SetupTarget target{width, height, bins.addState(ds, d.lights)};
+    SetupTarget target{width, height, bins.addState(ds, d.lights),
+                       varyingsFor(ds.mode, ds.perspective)};
     for (size_t first = 0; first < primitives; first += limits::kMaxPendingTriangles) {
         const size_t count = std::min<size_t>(limits::kMaxPendingTriangles, primitives - first);
-        runSetup(mesh.primitive, vo, indices, indices ? nullptr : &job, first, count, target,
-                 bins);
+        runSetup(mesh.primitive, vo, indices, indices ? nullptr : &job, first, count, target, bins);
         if (bins.pending() >= size_t(limits::kMaxPendingTriangles)) {
             flush();
             target.state = bins.addState(ds, d.lights);
@@ -60,26 +60,27 @@ void DrawDriver::draw(const DrawJob& d, int width, int height, Bins& bins,
 }
 
 // The vertex stage over the job's n vertices on the calling thread (outputs padded to whole
-// stamps): whole stamps straight from the mesh, a last partial one through a zero-padded copy,
-// so the kernel never runs a tail.
+// vectors of the widest lanes): whole vectors straight from the mesh, a last partial one
+// through a zero-padded copy, so the kernel never runs a tail.
 void DrawDriver::vertexRange(const VertexJob& job, size_t n, SoaPlanes<kVertexIn>& tail) const {
     simd::FlushDenormals ftz;
-    const size_t whole = n / limits::kStampSize * limits::kStampSize;
+    constexpr size_t kLanes = limits::kMaxLanes;
+    const size_t whole = n / kLanes * kLanes;
     if (whole > 0) {
         VertexJob j = job;
         j.count = whole;
         kernels_.vertexStage(j);
     }
     if (whole < n) {
-        tail.resize(limits::kStampSize);
+        tail.resize(kLanes);
         VertexJob j = job;
         for (int p = 0; p < kVertexIn; ++p) {
             std::copy(job.in[p] + whole, job.in[p] + n, tail.plane(p));
-            std::fill(tail.plane(p) + (n - whole), tail.plane(p) + limits::kStampSize, 0.f);
+            std::fill(tail.plane(p) + (n - whole), tail.plane(p) + kLanes, 0.f);
             j.in[p] = tail.plane(p);
         }
         for (int p = 0; p < kVertexOut; ++p) j.out[p] += whole;
-        j.count = limits::kStampSize;
+        j.count = kLanes;
         kernels_.vertexStage(j);
     }
 }
@@ -117,7 +118,7 @@ void DrawDriver::runSetup(Primitive primitive, const float* const* vo, const uin
     if (setupParts_.size() < blocks) setupParts_.resize(blocks), setupBins_.resize(blocks);
     arena_.execute([&] {
         tbb::parallel_for(size_t(0), blocks, [&](size_t b) {
-            setupParts_[b].clear();
+            setupParts_[b].clear(target.varyings);
             const size_t begin = first + b * kBlock;
             const size_t triangles = std::min(kBlock, first + count - begin);
             if (unindexed) {

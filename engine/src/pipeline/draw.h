@@ -42,8 +42,8 @@ class DrawDriver {
     void vertexRange(const VertexJob& job, size_t n, SoaPlanes<kVertexIn>& tail) const;
     void runVertexStage(const VertexJob& job, size_t n);
     void runSetup(Primitive primitive, const float* const* vo, const uint32_t* indices,
-                  const VertexJob* unindexed, size_t first, size_t count,
-                  const SetupTarget& target, Bins& bins);
+                  const VertexJob* unindexed, size_t first, size_t count, const SetupTarget& target,
+                  Bins& bins);
 
     const Kernels& kernels_;
     tbb::task_arena& arena_;

@@ -4,8 +4,6 @@
 
 #include <algorithm>
 #include <atomic>
-#include <stdexcept>
-#include <utility>
 
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
@@ -13,22 +11,22 @@
 
 namespace gz {
 
-using limits::kStampH;
-using limits::kStampsPerTile;
-using limits::kStampsPerTileRow;
-using limits::kStampW;
-using limits::kTileOrder;
+using limits::kPixelsPerTile;
 using limits::kTileSize;
 
-void Frame::resize(int width, int height) {
-    if (width == width_ && height == height_) return; // keep the buffers (the caller clears)
+void Frame::resize(int width, int height, ColorFormat format) {
+    if (width == width_ && height == height_ && format == format_)
+        return; // keep the buffers (the caller clears)
     width_ = width;
     height_ = height;
+    format_ = format;
     tilesX_ = (width + kTileSize - 1) / kTileSize;
     tilesY_ = (height + kTileSize - 1) / kTileSize;
+    const size_t tiles = size_t(tilesX_) * size_t(tilesY_);
     // A new frame is all zeros, lazily: no plane is written until a triangle lands.
-    stamps_.resize(size_t(tilesX_) * tilesY_ * kStampsPerTile);
-    lazy_.assign(size_t(tilesX_) * tilesY_, kLazyColor | kLazyDepth);
+    depth_.resize(tiles * kPixelsPerTile);
+    color_.resize(tiles * colorFloatsPerTile());
+    lazy_.assign(tiles, kLazyColor | kLazyDepth);
     std::fill(std::begin(clearRgba_), std::end(clearRgba_), 0.f);
     clearDepth_ = 0.f;
 }
@@ -45,7 +43,9 @@ FragmentCounts Frame::render(const Kernels& kernels, Bins& bins, tbb::task_arena
                     for (size_t tile = range.begin(); tile != range.end(); ++tile) {
                         const auto& tris = bins.tile(tile);
                         if (tris.empty()) continue;
-                        TileJob job{stamps_.data() + tile * kStampsPerTile,
+                        TileJob job{depth_.data() + tile * kPixelsPerTile,
+                                    color_.data() + tile * colorFloatsPerTile(),
+                                    format_,
                                     int(tile % tilesX_) * kTileSize,
                                     int(tile / tilesX_) * kTileSize,
                                     width_,
@@ -78,68 +78,61 @@ void Frame::clear(bool color, bool depth, const float rgba[4], float depthValue)
     for (uint8_t& l : lazy_) l |= planes;
 }
 
-// Calls f(x, y, stamp, columns, rows, lazy) for every stamp of the frame, tile by tile in
-// parallel: (x, y) is its top-left pixel, columns x rows of its pixels (at most kStampW x kStampH)
-// lie inside the frame, and the pixel (x + i, y + j) is lane kStampLane.lane[j][i] of its planes.
-// (Row by row of the image across the tiles, the image took 1.6 times as long on one thread.)
-template <class F> void Frame::forEachStamp(tbb::task_arena& arena, LazyPlane plane, F&& f) const {
+// Tile by tile in parallel (row by row of the image across the tiles took 1.6 times as long on
+// one thread): each tile's rows land in the image at its own place.
+void Frame::resolveInto(const Kernels& kernels, tbb::task_arena& arena, bool depth,
+                        ColorFormat format, const float* planes, size_t floatsPerTile,
+                        unsigned char* out, size_t bytes) const {
+    const size_t stride = size_t(width_) * bytes;
     arena.execute([&] {
         tbb::parallel_for(size_t(0), tiles(), [&](size_t tile) {
             const int tx = int(tile % tilesX_) * kTileSize, ty = int(tile / tilesX_) * kTileSize;
-            const int w = std::min(kTileSize, width_ - tx), h = std::min(kTileSize, height_ - ty);
-            const bool lazyTile = lazy(tile, plane);
-            const StampData* stamps = stamps_.data() + tile * kStampsPerTile;
-            for (int ly = 0; ly < h; ly += kStampH)
-                for (int lx = 0; lx < w; lx += kStampW)
-                    f(tx + lx, ty + ly, stamps[ly / kStampH * kStampsPerTileRow + lx / kStampW],
-                      std::min(kStampW, w - lx), std::min(kStampH, h - ly), lazyTile);
+            ResolveJob job{};
+            job.planes = planes + tile * floatsPerTile;
+            job.format = format;
+            job.depth = depth;
+            job.lazy = lazy(tile, depth ? kLazyDepth : kLazyColor);
+            if (depth)
+                job.clear[0] = clearDepth_;
+            else
+                std::copy(std::begin(clearRgba_), std::end(clearRgba_), job.clear);
+            job.columns = std::min(kTileSize, width_ - tx);
+            job.rows = std::min(kTileSize, height_ - ty);
+            job.out = out + size_t(ty) * stride + size_t(tx) * bytes;
+            job.stride = stride;
+            kernels.resolve(job);
         });
     });
 }
 
-Image Frame::resolve(tbb::task_arena& arena) const {
+Image Frame::resolve(const Kernels& kernels, tbb::task_arena& arena) const {
     Image img(width_, height_);
-    forEachStamp(arena, kLazyColor,
-                 [&](int x, int y, const StampData& s, int columns, int rows, bool lazyTile) {
-                     const auto put = [&](int i, int j) {
-                         float* p = img.pixel(x + i, y + j);
-                         if (lazyTile) {
-                             for (int c = 0; c < 4; ++c) p[c] = clearRgba_[c];
-                             return;
-                         }
-                         const int lane = limits::kStampLane.lane[j][i];
-                         p[0] = s.r[lane];
-                         p[1] = s.g[lane];
-                         p[2] = s.b[lane];
-                         p[3] = s.a[lane];
-                     };
-                     if (columns == kStampW && rows == kStampH) { // constant lanes, unrolled
-                         for (int j = 0; j < kStampH; ++j)
-                             for (int i = 0; i < kStampW; ++i) put(i, j);
-                         return;
-                     }
-                     for (int j = 0; j < rows; ++j)
-                         for (int i = 0; i < columns; ++i) put(i, j);
-                 });
+    auto* out = reinterpret_cast<unsigned char*>(img.pixel(0, 0));
+    if (format_ == ColorFormat::Rgba32F) {
+        resolveInto(kernels, arena, false, format_, color_.data(), colorFloatsPerTile(), out,
+                    4 * sizeof(float));
+        return img;
+    }
+    const std::vector<uint8_t> bytes = resolveRgba8(kernels, arena);
+    for (size_t i = 0; i < bytes.size(); ++i) img.pixel(0, 0)[i] = float(bytes[i]) / 255.f;
     return img;
 }
 
-std::vector<float> Frame::resolveDepth(tbb::task_arena& arena) const {
-    std::vector<float> d(size_t(width_) * height_);
-    forEachStamp(arena, kLazyDepth,
-                 [&](int x, int y, const StampData& s, int columns, int rows, bool lazyTile) {
-                     const auto put = [&](int i, int j) {
-                         d[size_t(y + j) * width_ + size_t(x + i)] =
-                             lazyTile ? clearDepth_ : s.d[limits::kStampLane.lane[j][i]];
-                     };
-                     if (columns == kStampW && rows == kStampH) {
-                         for (int j = 0; j < kStampH; ++j)
-                             for (int i = 0; i < kStampW; ++i) put(i, j);
-                         return;
-                     }
-                     for (int j = 0; j < rows; ++j)
-                         for (int i = 0; i < columns; ++i) put(i, j);
-                 });
+std::vector<uint8_t> Frame::resolveRgba8(const Kernels& kernels, tbb::task_arena& arena) const {
+    std::vector<uint8_t> bytes(size_t(width_) * size_t(height_) * 4);
+    if (format_ == ColorFormat::Rgba8) {
+        resolveInto(kernels, arena, false, format_, color_.data(), colorFloatsPerTile(),
+                    bytes.data(), 4);
+        return bytes;
+    }
+    const Image img = resolve(kernels, arena);
+    return img.toRgba8();
+}
+
+std::vector<float> Frame::resolveDepth(const Kernels& kernels, tbb::task_arena& arena) const {
+    std::vector<float> d(size_t(width_) * size_t(height_));
+    resolveInto(kernels, arena, true, format_, depth_.data(), kPixelsPerTile,
+                reinterpret_cast<unsigned char*>(d.data()), sizeof(float));
     return d;
 }
 

@@ -2,9 +2,11 @@
 //
 // Consumes: the bins (bin.h: per tile its set-up triangles in submission order, and their draw
 // states). Produces: the frame, resolved to a linear image on request. The frame is stored as
-// 64x64 tiles of 4x2 stamps (kernels.h StampData), so a tile's depth and colors are contiguous
-// and one stamp plane is one aligned vector. Rendering runs the tiles in parallel, each one's
-// triangles in order, so the result does not depend on the thread count.
+// 64x64 tiles, each one's depth (floats) and color (in the frame's format, raster.h
+// ColorFormat) contiguous and pair-major, so a tile's pass touches two 16 KiB blocks (RGBA8)
+// and one pair of either plane is one aligned vector of 16 (two of 8, ...). Rendering runs the
+// tiles in parallel, each one's triangles in order, so the result does not depend on the
+// thread count.
 #pragma once
 
 #include "pipeline/bin.h"
@@ -21,13 +23,14 @@ namespace gz {
 
 class Frame {
   public:
-    // A new size makes every plane 0 (lazily: nothing is written); the same size keeps the
-    // planes as they are. Bins for the frame: resize(tilesX(), tilesY()).
-    void resize(int width, int height);
+    // A new size or format makes every plane 0 (lazily: nothing is written); the same keeps
+    // the planes as they are. Bins for the frame: resize(tilesX(), tilesY()).
+    void resize(int width, int height, ColorFormat format = ColorFormat::Rgba32F);
     int width() const { return width_; }
     int height() const { return height_; }
     int tilesX() const { return tilesX_; }
     int tilesY() const { return tilesY_; }
+    ColorFormat format() const { return format_; }
     bool empty() const { return width_ == 0; }
 
     // Renders every triangle pending in `bins` (binned for this frame's tiles), then releases
@@ -39,20 +42,30 @@ class Frame {
     // fills them, in the parallel render pass, right before the tile's triangles); tiles no
     // triangle touches are never written, and resolve reads the clear values for them.
     void clear(bool color, bool depth, const float rgba[4], float depthValue);
-    // The frame as a linear image, and its depth (row-major, row 0 at the top), converted tile
-    // by tile in parallel.
-    Image resolve(tbb::task_arena& arena) const;
-    std::vector<float> resolveDepth(tbb::task_arena& arena) const;
+    // The frame's colors as a linear image of 4 floats per pixel (an RGBA8 frame's values are
+    // its bytes / 255), and its depth (row-major, row 0 at the top), tile by tile in parallel.
+    Image resolve(const Kernels& kernels, tbb::task_arena& arena) const;
+    std::vector<float> resolveDepth(const Kernels& kernels, tbb::task_arena& arena) const;
+    // The frame's colors as RGBA8 bytes (row-major, row 0 at the top; an RGBA32F frame's floats
+    // rounded as toUnorm8 rounds them).
+    std::vector<uint8_t> resolveRgba8(const Kernels& kernels, tbb::task_arena& arena) const;
 
   private:
-    template <class F> void forEachStamp(tbb::task_arena& arena, LazyPlane plane, F&& f) const;
+    // Runs kernels.resolve on every tile's plane (color or depth) into `out`, `bytes` per pixel.
+    void resolveInto(const Kernels& kernels, tbb::task_arena& arena, bool depth, ColorFormat format,
+                     const float* planes, size_t floatsPerTile, unsigned char* out,
+                     size_t bytes) const;
     bool lazy(size_t tile, LazyPlane plane) const { return (lazy_[tile] & plane) != 0; }
     size_t tiles() const { return lazy_.size(); }
+    size_t colorFloatsPerTile() const {
+        return limits::kPairsPerTile * colorFloatsPerPair(format_);
+    }
 
     int width_ = 0, height_ = 0, tilesX_ = 0, tilesY_ = 0;
+    ColorFormat format_ = ColorFormat::Rgba32F;
     // Default-initialized: resizing writes nothing (a new frame's tiles hold their clear values
-    // lazily, so no stamp is read before it is written).
-    std::vector<StampData, Uninitialized<StampData>> stamps_; // tile-major, then stamp rows
+    // lazily, so no plane is read before it is written). Tile-major, then pair-major.
+    std::vector<float, Uninitialized<float>> depth_, color_;
     std::vector<uint8_t> lazy_; // per tile: LazyPlane bits of planes that hold the clear values
     float clearRgba_[4] = {0, 0, 0, 0}, clearDepth_ = 0;
 };

@@ -1,5 +1,5 @@
-// kernels_isa.inl — the body of every kernels_<isa>.cpp: the lane vocabulary, the kernel
-// templates and their two instantiations, all inside namespace gz::GZ_ISA.
+// kernels_isa.inl — the body of every kernels_<isa>.cpp: the lane vocabulary and the kernel
+// templates, all inside namespace gz::GZ_ISA; the file that includes it instantiates its tables.
 #include "pipeline/kernels.h"
 #include "simd/lanes.h"
 
@@ -12,25 +12,21 @@ namespace gz::GZ_ISA {
 
 #include "pipeline/raster.inl"
 
+#include "pipeline/fragment.inl"
+
+#include "pipeline/tile.inl"
+
+#include "pipeline/resolve.inl"
+
 #if GZ_ISA_FMA
 #include "pipeline/setup.inl"
 #endif
 
-// Lighting: who lights Phong fragments (raster.inl), and then the embedding API's kernel too.
-template <class L, SetupDone (*Setup)(const SetupJob&), class Lighting = OwnLighting<L>>
-const Kernels& kernelTable() {
-    static const Kernels table{&vertexKernel<L>, &renderTileKernel<L, Lighting>, &Lighting::shade,
-                               Setup};
+// One level's kernels at the lane type L, with setup's fast path where it has one.
+template <class L, SetupDone (*Setup)(const SetupJob&)> const Kernels& kernelTable() {
+    static const Kernels table{&vertexKernel<L>, &renderTileKernel<L>, &shadeKernel<L>, Setup,
+                               &resolveKernel<L>};
     return table;
 }
-
-// Setup in lanes under AVX2 for the wide kernels; the scalar twin (and the baseline) use
-// setup.cpp's scalar code, which computes the same bits.
-#if GZ_ISA_FMA
-const Kernels& wideKernels() { return kernelTable<Wide, &setupKernel>(); }
-#else
-const Kernels& wideKernels() { return kernelTable<Wide, nullptr>(); }
-#endif
-const Kernels& scalarKernels() { return kernelTable<Scalar, nullptr>(); }
 
 } // namespace gz::GZ_ISA

@@ -2,3 +2,8 @@
 #define GZ_ISA sse2
 #define GZ_ISA_FMA 0
 #include "pipeline/kernels_isa.inl"
+
+namespace gz::sse2 {
+const Kernels& wideKernels() { return kernelTable<Wide, nullptr>(); }
+const Kernels& scalarKernels() { return kernelTable<Scalar, nullptr>(); }
+} // namespace gz::sse2

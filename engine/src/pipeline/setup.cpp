@@ -1,5 +1,7 @@
 #include "pipeline/setup.h"
 
+#include "pipeline/kernels.h"
+
 #include <algorithm>
 #include <cmath>
 
@@ -80,13 +82,14 @@ struct VertexVaryings {
 // vertex i). In the corners' own type: for floats this is float arithmetic, and the same bits
 // as in double: the difference of two floats whose exponents are at most 28 apart is exact in
 // double (53 bits), and one further apart rounds to the larger operand either way.
+// `out` holds v0[n], d1[n], d2[n] for the first n varyings.
 template <class Varyings>
-void writeVaryings(TriSetup& t, const Varyings& vary, const int (&corner)[3]) {
-    for (int k = 0; k < kVaryings; ++k) {
+void writeVaryings(float* out, int n, const Varyings& vary, const int (&corner)[3]) {
+    for (int k = 0; k < n; ++k) {
         const auto c0 = vary.corner(corner[0], k);
-        t.v0[k] = float(c0);
-        t.d1[k] = float(vary.corner(corner[1], k) - c0);
-        t.d2[k] = float(vary.corner(corner[2], k) - c0);
+        out[k] = float(c0);
+        out[n + k] = float(vary.corner(corner[1], k) - c0);
+        out[2 * n + k] = float(vary.corner(corner[2], k) - c0);
     }
 }
 
@@ -97,11 +100,12 @@ bool edgesAndBounds(const int64_t (&X)[3], const int64_t (&Y)[3], const SetupTar
     // Pixels whose centers 256 px + 128 can lie inside the bounds.
     const int64_t minX = std::min({X[0], X[1], X[2]}), maxX = std::max({X[0], X[1], X[2]});
     const int64_t minY = std::min({Y[0], Y[1], Y[2]}), maxY = std::max({Y[0], Y[1], Y[2]});
-    t.minX = int32_t(std::max<int64_t>(floorDiv(minX - 128 + 255, 256), 0));
-    t.minY = int32_t(std::max<int64_t>(floorDiv(minY - 128 + 255, 256), 0));
-    t.maxX = int32_t(std::min<int64_t>(floorDiv(maxX - 128, 256), target.width - 1));
-    t.maxY = int32_t(std::min<int64_t>(floorDiv(maxY - 128, 256), target.height - 1));
-    if (t.minX > t.maxX || t.minY > t.maxY) return false;
+    const int64_t x0 = std::max<int64_t>(floorDiv(minX - 128 + 255, 256), 0);
+    const int64_t y0 = std::max<int64_t>(floorDiv(minY - 128 + 255, 256), 0);
+    const int64_t x1 = std::min<int64_t>(floorDiv(maxX - 128, 256), target.width - 1);
+    const int64_t y1 = std::min<int64_t>(floorDiv(maxY - 128, 256), target.height - 1);
+    if (x0 > x1 || y0 > y1) return false;
+    t.minX = int16_t(x0), t.minY = int16_t(y0), t.maxX = int16_t(x1), t.maxY = int16_t(y1);
 
     for (int e = 0; e < 3; ++e) {
         const int i = (e + 1) % 3, j = (e + 2) % 3; // edge e is opposite vertex e
@@ -167,9 +171,11 @@ class TriangleEmitter {
         t.rw = basis.of(invW);
         t.q1 = basis.of(q1);
         t.q2 = basis.of(q2);
-        writeVaryings(t, vary, corner);
         t.state = target_.state;
-        out_.push_back(t);
+        t.varyings = nullptr; // TriList::link
+        t.varyingCount = uint16_t(target_.varyings);
+        t.unused = 0;
+        writeVaryings(out_.append(t), target_.varyings, vary, corner);
     }
 
   private:
@@ -271,12 +277,16 @@ void setupPoints(const float* const* vertexOut, const uint32_t* indices, size_t 
         t.depth = Plane{float(-z * invW), 0.f, 0.f};
         t.rw = Plane{float(invW), 0.f, 0.f};
         t.q1 = t.q2 = Plane{0.f, 0.f, 0.f};
-        for (int k = 0; k < kVaryings; ++k) {
-            t.v0[k] = vertexOut[kOutVaryings + k][vi];
-            t.d1[k] = t.d2[k] = 0.f;
-        }
         t.state = target.state;
-        out.push_back(t);
+        t.varyings = nullptr; // TriList::link
+        t.varyingCount = uint16_t(target.varyings);
+        t.unused = 0;
+        float* v = out.append(t);
+        const int n = target.varyings;
+        for (int k = 0; k < n; ++k) {
+            v[k] = vertexOut[kOutVaryings + k][vi];
+            v[n + k] = v[2 * n + k] = 0.f;
+        }
     }
 }
 
@@ -295,6 +305,8 @@ void setupTriangles(const Kernels& kernels, const float* const* vertexOut, const
                  planes.gx,
                  planes.gy,
                  target.state,
+                 target.varyings,
+                 nullptr,
                  nullptr};
     for (int k = 0; k < kVaryings; ++k) job.varyings[k] = vertexOut[kOutVaryings + k];
     // The kernel writes straight into the list (growing it writes nothing), a chunk at a time so
@@ -302,14 +314,18 @@ void setupTriangles(const Kernels& kernels, const float* const* vertexOut, const
     // It stops before a triangle with a corner outside a clip plane, which the scalar code here
     // clips or culls.
     constexpr size_t kChunk = 256;
+    const size_t stride = 3 * size_t(target.varyings);
     for (size_t t = first, end = first + count; t < end;) {
         const size_t base = out.size(), chunk = std::min(kChunk, end - t);
-        out.resize(base + chunk);
+        out.records.resize(base + chunk);
+        out.varyings.resize((base + chunk) * stride);
         job.first = t;
         job.count = chunk;
-        job.out = out.data() + base;
+        job.out = out.records.data() + base;
+        job.varyingsOut = out.varyings.data() + base * stride;
         const SetupDone done = kernels.setup(job);
-        out.resize(base + done.records);
+        out.records.resize(base + done.records);
+        out.varyings.resize((base + done.records) * stride);
         t += done.triangles;
         if (t < end) setupOne(vertexOut, indices, t++, planes, emitter);
     }

@@ -1,7 +1,7 @@
 // setup.h — triangle setup.
 //
 // Consumes: the vertex stage's clip positions and varyings (SoA), three indices per triangle.
-// Produces: TriSetup records (kernels.h) for the rasterizer:
+// Produces: TriSetup records (below) for the rasterizer, and per record its varyings apart:
 // - Clipping, in homogeneous clip space, against the near plane (z >= -w), the far plane
 //   (z <= w) and a guard band 4000 pixels outside the frame (pipeline_limits.h), Sutherland–Hodgman
 //   with every new vertex computed from the edge's inside end, so two triangles sharing an edge get
@@ -19,29 +19,111 @@
 // - Planes, relative to the snapped vertex 0 (refX = X0/256 - 1/2, so fx = px - refX is the
 //   pixel center's offset from it, exact in float): the API depth (linear on screen), 1/w,
 //   lambda1/w1 and lambda2/w2 (affine on screen, for perspective-correct barycentrics).
+// - Varyings: the first SetupTarget::varyings of the vertex stage's (vertex.h Varying order:
+//   those the draw's fragments read), as v0, v1 - v0 and v2 - v0, in their part's array.
 // The scalar code here does all of it in double. Under AVX2 the wide kernels set up the
 // triangles that need no clipping four at a time (setup.inl), with the same operations in
 // double lanes: the same records (tests/kernel_test.cpp SetupKernel).
 #pragma once
 
-#include "pipeline/kernels.h"
+#include "pipeline/limits.h"
 #include "pipeline/uninitialized.h"
+#include "pipeline/vertex.h"
 
+#include <cstddef>
 #include <cstdint>
 #include <vector>
 
 namespace gz {
 
+// An attribute plane: value(px, py) = a0 + dx*fx + dy*fy, fx = px - refX, fy = py - refY.
+struct Plane {
+    float a0, dx, dy;
+};
+
+// One triangle after setup: 128 bytes, two cache lines. The first holds what coverage reads
+// (edges, bounds, the planes' origin), the second the planes, the draw state and where the
+// triangle's varyings are (only those its fragments read, in another array).
+struct alignas(64) TriSetup {
+    int32_t a[3], b[3]; // edge e covers pixel (px,py) when a*px + b*py + c >= 0
+    int64_t c[3];
+    int16_t minX, minY, maxX, maxY; // pixel bounds, inclusive, inside the frame (< 8192)
+    float refX, refY;
+    Plane depth, rw, q1, q2; // API depth, 1/w, lambda1/w1, lambda2/w2
+    // v0[n], then v1 - v0 [n], then v2 - v0 [n] for the first n = varyingCount varyings.
+    const float* varyings;
+    uint32_t state;
+    uint16_t varyingCount;
+    uint16_t unused;
+};
+static_assert(sizeof(TriSetup) == 128, "two cache lines");
+static_assert(limits::kMaxFrameSize <= 32767, "int16_t bounds");
+
+// One block of set-up triangles (a part): the records and, apart, their varyings. The records'
+// varyings pointers are set by link(), once the part is complete (growing the arrays moves
+// them); moving a part keeps both arrays where they are.
+struct TriList {
+    std::vector<TriSetup, Uninitialized<TriSetup>> records;
+    std::vector<float, Uninitialized<float>> varyings;
+    int varyingCount = kVaryings; // per corner, for every record of the part
+
+    size_t size() const { return records.size(); }
+    bool empty() const { return records.empty(); }
+    size_t capacity() const { return records.capacity(); }
+    const TriSetup& operator[](size_t i) const { return records[i]; }
+    const TriSetup* begin() const { return records.data(); }
+    const TriSetup* end() const { return records.data() + records.size(); }
+    void clear(int count) {
+        records.clear();
+        varyings.clear();
+        varyingCount = count;
+    }
+    // Room for one more record and its varyings; returns the varyings (3 * varyingCount).
+    float* append(const TriSetup& t) {
+        records.push_back(t);
+        varyings.resize(varyings.size() + 3 * size_t(varyingCount));
+        return varyings.data() + varyings.size() - 3 * size_t(varyingCount);
+    }
+    void link() {
+        const size_t stride = 3 * size_t(varyingCount);
+        for (size_t i = 0; i < records.size(); ++i) {
+            records[i].varyings = varyings.data() + i * stride;
+            records[i].varyingCount = uint16_t(varyingCount);
+        }
+    }
+};
+
 struct SetupTarget {
     int width, height; // the frame
     uint32_t state;    // the draw state the triangles use
+    int varyings;      // how many varyings the records keep (kR.. in Varying order)
 };
 
-// Triangle records; growing the list writes nothing, so the setup kernel writes each record once.
-using TriList = std::vector<TriSetup, Uninitialized<TriSetup>>;
+// Setup's fast path (setup.inl): the triangles that need no clipping, set up in lanes. The rest
+// is setup.cpp's, which calls it.
+struct SetupJob {
+    const float* clip[4];             // the vertex stage's clip-space x, y, z, w planes
+    const float* varyings[kVaryings]; // and its varyings
+    const uint32_t* indices;          // three per triangle; null: consecutive triples
+    size_t first, count;              // the triangles
+    int width, height;                // the frame
+    double guardX, guardY;            // the guard band: |x| <= guardX w, |y| <= guardY w
+    uint32_t state;                   // for the records
+    int varyingCount;                 // per corner
+    TriSetup* out;                    // room for `count` records
+    float* varyingsOut;               // and for their varyings (3 * varyingCount each)
+};
+// Triangles done from `first` on (up to the first that has a corner outside a clip plane, which
+// is left to the caller's clipper), and the records written for them (culled ones have none).
+struct SetupDone {
+    size_t triangles, records;
+};
+
+struct Kernels;
 
 // Sets up triangles [first, first + count) of `indices` (three per triangle; null: vertex
-// 3t, 3t+1, 3t+2) and appends them to `out`. `vertexOut` points at kVertexOut planes.
+// 3t, 3t+1, 3t+2) and appends them to `out` (whose varyingCount the target's must be).
+// `vertexOut` points at kVertexOut planes.
 void setupTriangles(const float* const* vertexOut, const uint32_t* indices, size_t first,
                     size_t count, const SetupTarget& target, TriList& out);
 

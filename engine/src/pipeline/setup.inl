@@ -58,7 +58,11 @@ struct Basis {
 // The record's varyings where corners c, c + 1 and c + 2 lie side by side in every plane (meshes
 // without indices): each plane's three values in one load, transposed to one vector per corner
 // (lane k: varying k), and the same float subtractions as the lane-by-lane loop, so the same bits.
-inline void consecutiveVaryings(const float* const* plane, size_t c, bool swapped, TriSetup& t) {
+// All kVaryings of v0, d1 and d2 land in `out` (v0 at out[0], d1 at out[16], d2 at out[32]).
+inline void consecutiveVaryings(const float* const* plane, size_t c, bool swapped, float* out) {
+    float* const v0 = out;
+    float* const d1 = out + 16;
+    float* const d2 = out + 32;
     static_assert(kVaryings == 10, "two groups of four in 256 bits, then two");
     const __m128i three = _mm_setr_epi32(-1, -1, -1, 0); // the fourth value may lie past a plane
     const auto row = [&](int k) { return _mm_maskload_ps(plane[k] + c, three); };
@@ -72,17 +76,17 @@ inline void consecutiveVaryings(const float* const* plane, size_t c, bool swappe
     const __m256 c1 = _mm256_shuffle_ps(t0, t2, _MM_SHUFFLE(3, 2, 3, 2));
     const __m256 c2 = _mm256_shuffle_ps(t1, t3, _MM_SHUFFLE(1, 0, 1, 0));
     const __m256 swap = _mm256_castsi256_ps(_mm256_set1_epi32(swapped ? -1 : 0));
-    _mm256_storeu_ps(t.v0, c0);
-    _mm256_storeu_ps(t.d1, _mm256_sub_ps(_mm256_blendv_ps(c1, c2, swap), c0));
-    _mm256_storeu_ps(t.d2, _mm256_sub_ps(_mm256_blendv_ps(c2, c1, swap), c0));
+    _mm256_storeu_ps(v0, c0);
+    _mm256_storeu_ps(d1, _mm256_sub_ps(_mm256_blendv_ps(c1, c2, swap), c0));
+    _mm256_storeu_ps(d2, _mm256_sub_ps(_mm256_blendv_ps(c2, c1, swap), c0));
     // Varyings 8 and 9: (a0, b0, a1, b1) and (a2, b2, ...), the low two lanes per corner.
     const __m128 r8 = row(8), r9 = row(9);
     const __m128 lo = _mm_unpacklo_ps(r8, r9), hi = _mm_unpackhi_ps(r8, r9);
     const __m128 e1 = _mm_movehl_ps(lo, lo), e2 = hi;
     const __m128 swap4 = _mm256_castps256_ps128(swap);
-    _mm_storel_pi(reinterpret_cast<__m64*>(t.v0 + 8), lo);
-    _mm_storel_pi(reinterpret_cast<__m64*>(t.d1 + 8), _mm_sub_ps(_mm_blendv_ps(e1, e2, swap4), lo));
-    _mm_storel_pi(reinterpret_cast<__m64*>(t.d2 + 8), _mm_sub_ps(_mm_blendv_ps(e2, e1, swap4), lo));
+    _mm_storel_pi(reinterpret_cast<__m64*>(v0 + 8), lo);
+    _mm_storel_pi(reinterpret_cast<__m64*>(d1 + 8), _mm_sub_ps(_mm_blendv_ps(e1, e2, swap4), lo));
+    _mm_storel_pi(reinterpret_cast<__m64*>(d2 + 8), _mm_sub_ps(_mm_blendv_ps(e2, e1, swap4), lo));
 }
 
 } // namespace setup4
@@ -207,22 +211,31 @@ inline SetupDone setupKernel(const SetupJob& job) {
         for (size_t j = 0; j < lanes; ++j) {
             if (clip & (1u << j)) return {g + j, written};
             if (!(kept & (1u << j))) continue;
-            TriSetup& t = job.out[written++];
+            TriSetup& t = job.out[written];
+            float* const vary = job.varyingsOut + written * 3 * size_t(job.varyingCount);
+            ++written;
             for (int e = 0; e < 3; ++e) {
                 t.a[e] = ia[e][j];
                 t.b[e] = ib[e][j];
                 t.c[e] = int64_t(dc[e][j]);
             }
-            t.minX = bounds[0][j], t.minY = bounds[1][j];
-            t.maxX = bounds[2][j], t.maxY = bounds[3][j];
+            t.minX = int16_t(bounds[0][j]), t.minY = int16_t(bounds[1][j]);
+            t.maxX = int16_t(bounds[2][j]), t.maxY = int16_t(bounds[3][j]);
             t.refX = ref[0][j], t.refY = ref[1][j];
             Plane* planes[4] = {&t.depth, &t.rw, &t.q1, &t.q2};
             for (int k = 0; k < 4; ++k) *planes[k] = Plane{pl[k][0][j], pl[k][1][j], pl[k][2][j]};
             t.state = job.state;
+            t.varyings = nullptr; // TriList::link
+            t.varyingCount = uint16_t(job.varyingCount);
+            t.unused = 0;
             // The varyings in float, as setup.cpp's writeVaryings (the same bits as in double).
+            const int n = job.varyingCount;
             const size_t tri = job.first + g + j;
             if (!job.indices) {
-                consecutiveVaryings(job.varyings, 3 * tri, swapped & (1u << j), t);
+                alignas(32) float all[48];
+                consecutiveVaryings(job.varyings, 3 * tri, swapped & (1u << j), all);
+                for (int k = 0; k < n; ++k)
+                    vary[k] = all[k], vary[n + k] = all[16 + k], vary[2 * n + k] = all[32 + k];
                 continue;
             }
             size_t v[3];
@@ -232,12 +245,12 @@ inline SetupDone setupKernel(const SetupJob& job) {
                 v[1] = v[2];
                 v[2] = v1;
             }
-            for (int k = 0; k < kVaryings; ++k) {
+            for (int k = 0; k < n; ++k) {
                 const float* plane = job.varyings[k];
                 const float c0 = plane[v[0]];
-                t.v0[k] = c0;
-                t.d1[k] = plane[v[1]] - c0;
-                t.d2[k] = plane[v[2]] - c0;
+                vary[k] = c0;
+                vary[n + k] = plane[v[1]] - c0;
+                vary[2 * n + k] = plane[v[2]] - c0;
             }
         }
     }

@@ -1,4 +1,5 @@
-// soa.h — structure-of-arrays storage: N float planes, 32-byte aligned, padded to whole stamps.
+// soa.h — structure-of-arrays storage: N float planes, 64-byte aligned, padded to whole vectors
+// of the widest lanes (limits::kMaxLanes).
 #pragma once
 
 #include "pipeline/limits.h"
@@ -13,15 +14,16 @@ namespace gz {
 
 template <int N> class SoaPlanes {
   public:
-    // Room for `count` entries per plane (padded to a multiple of 8, the padding zeroed).
+    // Room for `count` entries per plane (padded to a multiple of kMaxLanes, the padding zeroed).
     void resize(size_t count) {
-        size_t padded = (count + limits::kStampSize - 1) / limits::kStampSize * limits::kStampSize;
+        constexpr size_t kLanes = limits::kMaxLanes;
+        size_t padded = (count + kLanes - 1) / kLanes * kLanes;
         count_ = count;
         padded_ = padded;
         if (padded > capacity_) {
             size_t bytes = padded * sizeof(float);
             for (auto& p : planes_) {
-                p.reset(static_cast<float*>(std::aligned_alloc(32, bytes)));
+                p.reset(static_cast<float*>(std::aligned_alloc(64, bytes)));
                 if (!p) throw std::bad_alloc();
             }
             capacity_ = padded;

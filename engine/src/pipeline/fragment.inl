@@ -1,0 +1,188 @@
+// fragment.inl — the fragment stage: each pixel a tile's pass wrote is shaded once (included by
+// kernels_<isa>.cpp, inside gz::GZ_ISA, after raster.inl).
+//
+// Consumes: the tile's visibility buffer (raster.inl: per pixel its visible triangle, and the
+// pixels written) and the triangles' records and varyings. Produces: the tile's colors in the
+// frame's format. Lighting a pixel is a function of its visible fragment alone, and without
+// blending a pixel's color is its last fragment's, so shading only the visible fragment gives
+// every bit shading each fragment as it was drawn would: fragments that later ones hide are
+// never interpolated or lit.
+//
+// Per step of a pair, the written lanes of one triangle at a time: the perspective-correct
+// barycentrics from the triangle's planes (the raster's own operations), then for a Color draw
+// the interpolated colors, for a Phong draw the lit ones. A Phong step wholly of one triangle is
+// lit in place; one split between triangles has its lanes packed into a FragmentQueue, lit on
+// full vectors there and spread back.
+
+// Varying k at barycentrics (b1, b2): v0 + b1 (v1 - v0) + b2 (v2 - v0), the same operations
+// wherever a fragment's varyings are interpolated.
+template <class L>
+inline typename L::F interpolate(const TriSetup& t, int k, typename L::F b1, typename L::F b2) {
+    using F = typename L::F;
+    const float* v = t.varyings;
+    const int n = t.varyingCount;
+    return L::madd(b2, F(v[2 * n + k]), L::madd(b1, F(v[n + k]), F(v[k])));
+}
+
+// The 8-bit value of each lane as gz/image.h toUnorm8 gives it: clamp to [0, 1] (NaN to 0:
+// max keeps its second operand when unordered), then v * 255 + 1/2 truncated, multiply and add
+// rounded apart as toUnorm8 rounds them.
+template <class L> inline typename L::I unorm8(typename L::F v) {
+    using F = typename L::F;
+    const F c = L::min(L::max(v, F(0.f)), F(1.f));
+    return L::truncToInt(c * F(255.f) + F(0.5f));
+}
+
+// Stores the colors of lanes `mask` of a pair's step at `lane` in the frame's format (raster.h).
+template <class L, ColorFormat Format>
+inline void storeColor(float* pairColor, int lane, typename L::M mask, typename L::F r,
+                       typename L::F g, typename L::F b, typename L::F a) {
+    using I = typename L::I;
+    float* p = pairColor + lane;
+    if constexpr (Format == ColorFormat::Rgba32F) {
+        constexpr int n = limits::kPairSize;
+        L::store(p, L::select(mask, r, L::load(p)));
+        L::store(p + n, L::select(mask, g, L::load(p + n)));
+        L::store(p + 2 * n, L::select(mask, b, L::load(p + 2 * n)));
+        L::store(p + 3 * n, L::select(mask, a, L::load(p + 3 * n)));
+    } else {
+        const I word = unorm8<L>(r) | L::shiftLeft(unorm8<L>(g), 8) |
+                       L::shiftLeft(unorm8<L>(b), 16) | L::shiftLeft(unorm8<L>(a), 24);
+        L::store(p, L::select(mask, L::asFloat(word), L::load(p)));
+    }
+}
+
+// Phong fragments between their varyings and the lighting: the pending lanes of a step that
+// belong to one triangle are packed here (small triangles cover few lanes of a pair), so the
+// lighting runs on full vectors; lit, they are spread back to their pairs. Fragments of one
+// draw state wait here, lit when the queue is full or the next fragment has another state.
+template <class L> struct FragmentQueue {
+    static constexpr int kCapacity = 256; // fragments, a multiple of every width
+    static constexpr int kPad = limits::kMaxLanes;
+    static_assert(kCapacity % kPad == 0 && kPad % L::size == 0, "whole vectors, aligned loads");
+    // Per varying, the packed fragments and room for one vector past the last one.
+    alignas(64) float v[kVaryings][kCapacity + kPad];
+    // Per queued step: its pair's colors, its first lane there and its lanes.
+    float* color[kCapacity];
+    uint8_t lane[kCapacity];
+    uint16_t bits[kCapacity];
+    const DrawStateK* state = nullptr;
+    int fragments = 0, steps = 0;
+};
+
+// Lights the queued fragments and spreads them back to their pairs.
+template <class L, ColorFormat Format, bool Perspective> void lightQueued(FragmentQueue<L>& q) {
+    using F = typename L::F;
+    if (q.steps == 0) return;
+    // The last vector's lanes past the last fragment are lit too, and dropped: zeros there.
+    for (int k = 0; k < kVaryings; ++k) L::storeu(q.v[k] + q.fragments, F(0.f));
+    const ShadeParams& sp = q.state->shade;
+    for (int i = 0; i < q.fragments; i += L::size) {
+        F ex(0.f), ey(0.f), ez(0.f);
+        if constexpr (Perspective)
+            ex = L::load(q.v[kEx] + i), ey = L::load(q.v[kEy] + i), ez = L::load(q.v[kEz] + i);
+        F r = L::load(q.v[kR] + i), g = L::load(q.v[kG] + i), b = L::load(q.v[kB] + i);
+        shadeFragment<L, Perspective>(sp, L::load(q.v[kNx] + i), L::load(q.v[kNy] + i),
+                                      L::load(q.v[kNz] + i), ex, ey, ez, r, g, b);
+        L::store(q.v[kR] + i, r);
+        L::store(q.v[kG] + i, g);
+        L::store(q.v[kB] + i, b);
+    }
+    for (int step = 0, at = 0; step < q.steps; ++step) {
+        const unsigned bits = q.bits[step];
+        const auto spread = L::expanding(bits);
+        const auto value = [&](int k) { return L::permute(L::loadu(q.v[k] + at), spread); };
+        storeColor<L, Format>(q.color[step], q.lane[step], L::fromBits(bits), value(kR), value(kG),
+                              value(kB), value(kA));
+        at += __builtin_popcount(bits);
+    }
+    q.fragments = 0;
+    q.steps = 0;
+}
+
+template <class L, ColorFormat Format> void flushQueue(FragmentQueue<L>& q) {
+    if (q.steps == 0) return;
+    if (q.state->perspective)
+        lightQueued<L, Format, true>(q);
+    else
+        lightQueued<L, Format, false>(q);
+}
+
+// Shades every pixel the pass wrote. Returns the fragments lit (Phong's).
+template <class L, ColorFormat Format>
+uint64_t shadeVisible(const TileJob& tile, const Visibility& vis) {
+    using F = typename L::F;
+    using I = typename L::I;
+    using Q = FragmentQueue<L>;
+    constexpr int W = L::size, steps = limits::kPairSize / W;
+    constexpr unsigned stepLanes = (1u << W) - 1;
+    Q queue;
+    uint64_t lit = 0;
+    for (int pair = 0; pair < limits::kPairsPerTile; ++pair) {
+        const unsigned pairBits = vis.written[pair];
+        if (pairBits == 0) continue;
+        const int x = tile.x0 + pair % limits::kPairsPerTileRow * limits::kPairW;
+        const int y = tile.y0 + pair / limits::kPairsPerTileRow * limits::kPairH;
+        float* color = tile.color + size_t(pair) * colorFloatsPerPair(Format);
+        const float* ids = vis.id + pair * limits::kPairSize;
+        for (int step = 0; step < steps; ++step) {
+            const int lane = step * W;
+            unsigned left = (pairBits >> lane) & stepLanes;
+            if (left == 0) continue;
+            const I tags = L::asInt(L::load(ids + lane));
+            // The lanes' pixel centers as the raster takes them: integers in float, exact.
+            const F column = F(float(x)) + L::load(&limits::kPairLaneXf[lane]);
+            const F row = F(float(y)) + L::load(&limits::kPairLaneYf[lane]);
+            do {
+                const auto index = __builtin_bit_cast(int32_t, ids[lane + __builtin_ctz(left)]);
+                const unsigned bits = left & L::bits(L::equal(tags, I(index)));
+                left &= ~bits;
+                const TriSetup& t = *tile.tris[index];
+                const DrawStateK& ds = tile.states[t.state];
+                // Perspective-correct barycentrics: lambda_i/w_i and 1/w are affine on screen.
+                const F fx = column - F(t.refX), fy = row - F(t.refY);
+                const F invW = reciprocal<L>(planeAt<L>(t.rw, planeRow<L>(t.rw, fy), fx));
+                const F b1 = planeAt<L>(t.q1, planeRow<L>(t.q1, fy), fx) * invW;
+                const F b2 = planeAt<L>(t.q2, planeRow<L>(t.q2, fy), fx) * invW;
+                const auto field = [&](int k) { return interpolate<L>(t, k, b1, b2); };
+                if (ds.mode == FragMode::Color) {
+                    storeColor<L, Format>(color, lane, L::fromBits(bits), field(kR), field(kG),
+                                          field(kB), field(kA));
+                    continue;
+                }
+                lit += unsigned(__builtin_popcount(bits));
+                if (bits == stepLanes) { // the whole step: lit in place
+                    F r, g, b, a;
+                    if (ds.perspective)
+                        shadeVaryings<L, true>(ds.shade, field, r, g, b, a);
+                    else
+                        shadeVaryings<L, false>(ds.shade, field, r, g, b, a);
+                    storeColor<L, Format>(color, lane, L::fromBits(bits), r, g, b, a);
+                    continue;
+                }
+                if (queue.state != &ds) {
+                    flushQueue<L, Format>(queue);
+                    queue.state = &ds;
+                }
+                if (queue.fragments + W > Q::kCapacity) flushQueue<L, Format>(queue);
+                // The barycentrics packed (two permutes, not one per varying).
+                const auto pack = L::compressing(bits);
+                const F p1 = L::permute(b1, pack), p2 = L::permute(b2, pack);
+                const auto put = [&](int k) {
+                    L::storeu(queue.v[k] + queue.fragments, interpolate<L>(t, k, p1, p2));
+                };
+                // (Varyings kR..kNz always, kEx..kEz under perspective: enum order.)
+                for (int k = kR; k <= kNz; ++k) put(k);
+                if (ds.perspective)
+                    for (int k = kEx; k <= kEz; ++k) put(k);
+                queue.color[queue.steps] = color;
+                queue.lane[queue.steps] = uint8_t(lane);
+                queue.bits[queue.steps] = uint16_t(bits);
+                ++queue.steps;
+                queue.fragments += __builtin_popcount(bits);
+            } while (left != 0);
+        }
+    }
+    flushQueue<L, Format>(queue);
+    return lit;
+}
