@@ -78,3 +78,10 @@ foreach(isa avx2 avx512)
                 "-DOBJECTS=$<TARGET_OBJECTS:gz_kernels_${isa}>"
                 -P ${CMAKE_CURRENT_SOURCE_DIR}/check_isa_symbols.cmake)
 endforeach()
+
+# Not a test: gz_reference_compare SCENE IMAGE... renders a script's frame with the reference
+# and tells how far images Gz saved are from it (tests/tools/reference_compare.cpp).
+add_executable(gz_reference_compare tools/reference_compare.cpp)
+target_include_directories(gz_reference_compare PRIVATE ${PROJECT_SOURCE_DIR}/engine/src)
+target_link_libraries(gz_reference_compare PRIVATE gz_io gz_reference gz_options
+    PkgConfig::OpenImageIO)
