@@ -230,6 +230,64 @@ TEST(ImageWriters, EncoderErrorsNameTheFileAndLeaveIt) {
     }
 }
 
+// An RGBA8 image is saved from its bytes: every 8-bit format, built in or through the module,
+// gets the very file its RGBA32F twin (whose toRgba8() are those bytes) gets, and the lossless
+// ones decode to the bytes. (TIFF files hold the time they were written, so two TIFFs are
+// compared by their decoded pixels.)
+TEST(ImageWriters, AnRgba8ImageSavesTheFileOfItsFloatTwin) {
+    TempDir dir;
+    std::vector<std::string> exts = gz::io::builtinExtensions();
+    exts.push_back(".tif"); // through the module's 8-bit path
+    const std::vector<gz::Image> all = images();
+    for (size_t i = 0; i < all.size(); ++i) {
+        const gz::Image& floats = all[i];
+        const gz::Image bytes = floats.toFormat(gz::PixelFormat::Rgba8);
+        ASSERT_EQ(bytes.bytes(), floats.toRgba8());
+        for (const std::string& ext : exts) {
+            SCOPED_TRACE(ext + ", image " + std::to_string(i));
+            for (const auto writer :
+                 {gz::io::ImageWriter::Auto, gz::io::ImageWriter::OpenImageIO}) {
+                const fs::path a = dir / ("float" + ext), b = dir / ("bytes" + ext);
+                ASSERT_NO_THROW(gz::io::saveImage(floats, a.string(), writer));
+                ASSERT_NO_THROW(gz::io::saveImage(bytes, b.string(), writer));
+                if (ext == ".tif") {
+                    EXPECT_TRUE(decode(a).bytes == decode(b).bytes) << "the pixels differ";
+                } else {
+                    EXPECT_TRUE(readBytes(a) == readBytes(b)) << "the files differ";
+                }
+            }
+            const fs::path p = dir / ("bytes" + ext);
+            const Decoded d = decode(p);
+            if (ext == ".png" || ext == ".tif") { // lossless, with alpha
+                EXPECT_TRUE(d.bytes == bytes.bytes()) << "decoded pixels differ";
+            }
+        }
+    }
+}
+
+// Float files from an RGBA8 image hold v / 255 (its toFormat(RGBA32F)), exactly.
+TEST(ImageWriters, AnRgba8ImagesFloatFileHoldsItsBytesOver255) {
+    TempDir dir;
+    gz::Image img(64, 2, gz::PixelFormat::Rgba8); // every byte value, row 1 reversed
+    for (int v = 0; v < 256; ++v) {
+        img.pixel8(v / 4, 0)[v % 4] = uint8_t(v);
+        img.pixel8(v / 4, 1)[v % 4] = uint8_t(255 - v);
+    }
+    const fs::path p = dir / "img.exr";
+    ASSERT_NO_THROW(img.save(p.string()));
+    auto in = OIIO::ImageInput::open(p.string());
+    ASSERT_TRUE(in) << OIIO::geterror();
+    const OIIO::ImageSpec& s = in->spec();
+    ASSERT_EQ(s.width, 64);
+    ASSERT_EQ(s.height, 2);
+    ASSERT_EQ(s.nchannels, 4);
+    EXPECT_EQ(s.format, OIIO::TypeDesc::FLOAT);
+    std::vector<float> floats(64 * 2 * 4);
+    ASSERT_TRUE(in->read_image(0, 0, 0, 4, OIIO::TypeDesc::FLOAT, floats.data()));
+    for (size_t k = 0; k < floats.size(); ++k)
+        ASSERT_EQ(floats[k], float(img.bytes()[k]) / 255.f) << "value " << k;
+}
+
 TEST(ImageWriters, OnlyTheCommonEightBitFormatsAreBuiltIn) {
     for (const char* ext :
          {".tif", ".tiff", ".exr", ".hdr", ".pgm", ".pnm", ".gif", ".webp", ".dib", ""})

@@ -173,25 +173,34 @@ void saveImage(const Image& image, const std::string& path, ImageWriter writer) 
         throw Error(path + ": " + why);
     };
 
-    // Float formats keep the unclamped values; the others store toRgba8() (linear).
+    // Float formats keep the unclamped values of an RGBA32F image (an RGBA8 image's as v / 255);
+    // the others store toRgba8() (linear): an RGBA8 image's own bytes, not a copy.
+    const bool bytesOwn = image.format() == PixelFormat::Rgba8;
+    std::vector<uint8_t> converted;
+    const auto rgba8 = [&]() -> const uint8_t* {
+        if (bytesOwn) return image.bytes().data();
+        converted = image.toRgba8();
+        return converted.data();
+    };
     std::vector<unsigned char> encoded;
     bool inMemory = true;
     if (builtin) {
-        const std::vector<uint8_t> rgba = image.toRgba8();
         try {
-            encoded = builtin->encode(image.width(), image.height(), rgba.data());
+            encoded = builtin->encode(image.width(), image.height(), rgba8());
         } catch (const Error& e) {
             throw Error(path + ": " + e.what());
         }
     } else {
         const bool asFloat = isFloatFormat(ext);
-        const std::vector<uint8_t> rgba = asFloat ? std::vector<uint8_t>() : image.toRgba8();
+        Image floats; // an RGBA8 image's values for a float format
+        if (asFloat && bytesOwn) floats = image.toFormat(PixelFormat::Rgba32F);
+        const float* rgba32f = asFloat ? (bytesOwn ? floats : image).data().data() : nullptr;
+        const uint8_t* bytes = asFloat ? nullptr : rgba8();
         char why[1024] = "";
         int memory = 0;
-        const int result = oiioWrite(
-            GZ_IMAGE_OIIO_VERSION, path.c_str(), tmp.c_str(), image.width(), image.height(),
-            asFloat ? image.data().data() : nullptr, asFloat ? nullptr : rgba.data(), appendTo,
-            &encoded, &memory, why, sizeof why);
+        const int result =
+            oiioWrite(GZ_IMAGE_OIIO_VERSION, path.c_str(), tmp.c_str(), image.width(),
+                      image.height(), rgba32f, bytes, appendTo, &encoded, &memory, why, sizeof why);
         if (result == GZ_IMAGE_OIIO_NO_FORMAT)
             fail(std::string("no image format for this extension (") + why + ")");
         if (result == GZ_IMAGE_OIIO_VERSION_MISMATCH)

@@ -1,7 +1,7 @@
 // image_write.h — the 8-bit image formats Gz encodes itself (part of Gz::io).
 //
-// Consumes: an image as 8-bit RGBA (Image::toRgba8(), row 0 at the top). Produces: the bytes of
-// a PNG, BMP, TGA, JPEG or binary PPM file, in memory.
+// Consumes: an image as 8-bit RGBA (an RGBA8 Image's bytes(), else Image::toRgba8(); row 0 at
+// the top). Produces: the bytes of a PNG, BMP, TGA, JPEG or binary PPM file, in memory.
 //
 // Image::save (image_io.cpp) writes these formats without OpenImageIO, whose shared library and
 // its dependencies cost a program about a quarter of a second to load; every other format goes
