@@ -85,13 +85,14 @@ void setupRaster(benchmark::State& state, gz::Backend backend) {
 }
 
 // A 1920x1080 frame, every tile drawn (two triangles cover it), read back by toImage() (the
-// tiled planes to a linear RGBA image) and depthImage(): pixels/s, on 1 thread and on all.
-void readBack(benchmark::State& state, bool depth) {
+// tiled planes to a linear RGBA image in the frame's format: RGBA8, the default, or RGBA32F)
+// and depthImage(): pixels/s, on 1 thread and on all.
+void readBack(benchmark::State& state, bool depth, gz::PixelFormat format) {
     const int W = 1920, H = 1080;
     gz::Options o;
     o.threads = int(state.range(0));
     gz::Gz gz(o);
-    gz.initFrameSize(W, H);
+    gz.initFrameSize(W, H, format);
     gz.orthographic(0, W, 0, H, -1, 1);
     gz::Mesh quad;
     const float x[6] = {0, W, W, 0, W, 0}, y[6] = {0, 0, H, 0, H, H};
@@ -110,8 +111,11 @@ void readBack(benchmark::State& state, bool depth) {
 
 } // namespace
 
-BENCHMARK_CAPTURE(readBack, image, false)->Arg(1)->Arg(0)->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(readBack, depth, true)->Arg(1)->Arg(0)->Unit(benchmark::kMillisecond);
+// clang-format off
+BENCHMARK_CAPTURE(readBack, image, false, gz::PixelFormat::Rgba8)->Arg(1)->Arg(0)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(readBack, image_rgba32f, false, gz::PixelFormat::Rgba32F)->Arg(1)->Arg(0)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(readBack, depth, true, gz::PixelFormat::Rgba8)->Arg(1)->Arg(0)->Unit(benchmark::kMillisecond);
+// clang-format on
 BENCHMARK_CAPTURE(vertexStage, scalar, gz::Backend::Scalar, false);
 BENCHMARK_CAPTURE(vertexStage, simd, gz::Backend::Simd, false);
 BENCHMARK_CAPTURE(vertexStage, scalar_gouraud3, gz::Backend::Scalar, true);

@@ -82,7 +82,9 @@ for area in (1, 16, 256, 65000):
 
 lines += ["", "## Reading the frame back (1920x1080, every tile drawn)", "",
           "| read-back | 1 thread | all threads |", "|---|---|---|"]
-for kind, label in (("image", "toImage (linear RGBA floats)"), ("depth", "depthImage")):
+for kind, label in (("image", "toImage, RGBA8 frame (the default)"),
+                    ("image_rgba32f", "toImage, RGBA32F frame (linear floats)"),
+                    ("depth", "depthImage")):
     one, all_ = median(f"readBack/{kind}/1"), median(f"readBack/{kind}/0")
     if one and all_:
         lines.append(f"| {label} | {one['real_time']:.1f} ms | {all_['real_time']:.1f} ms |")

@@ -28,9 +28,12 @@ void expectError(const std::function<void()>& call, const std::string& what,
     }
 }
 
+// The same format, size and values, bit for bit.
 bool sameBits(const Image& a, const Image& b) {
-    return a.width() == b.width() && a.height() == b.height() &&
-           std::memcmp(a.data().data(), b.data().data(), a.data().size() * sizeof(float)) == 0;
+    if (a.format() != b.format() || a.width() != b.width() || a.height() != b.height())
+        return false;
+    if (a.format() == PixelFormat::Rgba8) return a.bytes() == b.bytes();
+    return std::memcmp(a.data().data(), b.data().data(), a.data().size() * sizeof(float)) == 0;
 }
 
 // A lit, depth-tested triangle over most of a 16 x 12 frame (orthographic, identity view).
@@ -43,7 +46,7 @@ Mesh triangle() {
 }
 
 void setUp(Gz& gz) {
-    gz.initFrameSize(16, 12);
+    gz.initFrameSize(16, 12, PixelFormat::Rgba32F);
     gz.orthographic(-1, 1, -1, 1, -1, 1);
     gz.enable(GZ_LIGHTING | GZ_DEPTH_TEST);
     gz.shadeModel(GZ_PHONG);
@@ -123,6 +126,61 @@ TEST(Facade, FrameCallsBeforeInitFrameSizeAreErrors) {
     EXPECT_EQ(gz.toImage().width(), 3);
 }
 
+// The frame's format: RGBA8 unless initFrameSize asks for RGBA32F; toImage() returns it. A new
+// frame holds the clear color, quantized in RGBA8.
+TEST(Facade, TheDefaultFrameIsRgba8) {
+    Gz gz;
+    gz.clearColor({0.3f, -0.5f, 2.f, 0.5f});
+    gz.initFrameSize(5, 3);
+    const Image img = gz.toImage();
+    ASSERT_EQ(img.format(), PixelFormat::Rgba8);
+    ASSERT_EQ(img.width(), 5);
+    ASSERT_EQ(img.height(), 3);
+    // 0.3 * 255 = 76.5 -> 77, -0.5 -> 0, 2 -> 255, 127.5 -> 128.
+    for (int y = 0; y < 3; ++y)
+        for (int x = 0; x < 5; ++x)
+            EXPECT_EQ(std::vector<uint8_t>(img.pixel8(x, y), img.pixel8(x, y) + 4),
+                      (std::vector<uint8_t>{77, 0, 255, 128}))
+                << x << "," << y;
+    gz.initFrameSize(5, 3, PixelFormat::Rgba32F);
+    const Image floats = gz.toImage();
+    ASSERT_EQ(floats.format(), PixelFormat::Rgba32F);
+    EXPECT_EQ(floats.pixel(4, 2)[1], -0.5f); // unclamped
+    EXPECT_EQ(floats.pixel(4, 2)[2], 2.f);
+    gz.initFrameSize(5, 3, PixelFormat::Rgba8);
+    EXPECT_EQ(gz.toImage().format(), PixelFormat::Rgba8);
+}
+
+// A new format alone (the same size) is a new frame in that format, which draws as any other.
+TEST(Facade, ANewFormatAloneMakesANewFrame) {
+    Gz a, b;
+    setUp(a);
+    setUp(b); // RGBA32F, 16 x 12
+    a.drawMesh(triangle());
+    ASSERT_EQ(a.toImage().format(), PixelFormat::Rgba32F);
+    a.initFrameSize(16, 12, PixelFormat::Rgba8);
+    const Image cleared = a.toImage();
+    ASSERT_EQ(cleared.format(), PixelFormat::Rgba8);
+    std::vector<uint8_t> clearBytes;
+    for (int p = 0; p < 16 * 12; ++p) clearBytes.insert(clearBytes.end(), {0, 0, 0, 255});
+    EXPECT_EQ(cleared.bytes(), clearBytes) << "the clear color (0, 0, 0, 1) everywhere";
+    a.drawMesh(triangle());
+    b.drawMesh(triangle());
+    const Image floats = b.toImage();
+    EXPECT_EQ(a.toImage().bytes(), floats.toRgba8());
+    a.initFrameSize(16, 12, PixelFormat::Rgba32F); // and back
+    a.drawMesh(triangle());
+    EXPECT_TRUE(sameBits(a.toImage(), floats));
+}
+
+TEST(Facade, AnUnknownPixelFormatIsAnError) {
+    Gz gz;
+    expectError([&] { gz.initFrameSize(4, 4, PixelFormat(2)); },
+                "initFrameSize: expected the pixel format PixelFormat::Rgba8 or Rgba32F, got 2",
+                "format 2");
+    EXPECT_THROW(gz.toImage(), Error) << "no frame was made";
+}
+
 // Each ISA level the CPU runs is the one in use; one it does not run is an error naming it.
 TEST(Facade, IsaLevels) {
     for (const Isa isa : {Isa::Baseline, Isa::Avx2, Isa::Avx512}) {
@@ -162,7 +220,7 @@ TEST(Facade, SnapshotAndRestore) {
     gz.drawMesh(triangle());
     const Image drawnTwice = gz.toImage();
 
-    // Change everything, then restore.
+    // Change everything (the frame's format too: RGBA8), then restore.
     gz.initFrameSize(5, 7);
     gz.clearColor({1, 0, 1, 1});
     gz.clear();

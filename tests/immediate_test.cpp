@@ -32,7 +32,7 @@ SceneSpec litScene(bool phong) {
 // A Gz with the scene's frame and its one draw's state, ready for begin().
 void prepare(gz::Gz& gz, const SceneSpec& s) {
     const DrawSpec& d = s.draws.at(0);
-    gz.initFrameSize(s.width, s.height);
+    gz.initFrameSize(s.width, s.height, s.format);
     gz.clearColor(s.clearColor);
     gz.clearDepth(s.clearDepth);
     gz.clear();

@@ -16,7 +16,7 @@ constexpr int kW = 12, kH = 8;
 
 // A frame where object (x, y) is window (x, kH - y): orthographic 0..kW, 0..kH.
 void pixelFrame(gz::Gz& gz) {
-    gz.initFrameSize(kW, kH);
+    gz.initFrameSize(kW, kH, gz::PixelFormat::Rgba32F);
     gz.clearColor({0.25f, 0.25f, 0.25f, 1});
     gz.clear();
     gz.orthographic(0, kW, 0, kH, -1, 1);

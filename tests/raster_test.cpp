@@ -267,7 +267,7 @@ class RasterTest : public testing::TestWithParam<Variant> {
     void pixelSpace(int W, int H) {
         gz().clearColor({0, 0, 0, 0});
         gz().clearDepth(-1.f);
-        gz().initFrameSize(W, H);
+        gz().initFrameSize(W, H, gz::PixelFormat::Rgba32F);
         gz().orthographic(0.f, float(W), 0.f, float(H), -1.f, 1.f);
         gz().disable(GZ_DEPTH_TEST | GZ_LIGHTING);
     }
@@ -275,7 +275,7 @@ class RasterTest : public testing::TestWithParam<Variant> {
     void perspectiveSpace(const Camera& c) {
         gz().clearColor({0, 0, 0, 0});
         gz().clearDepth(-1.f);
-        gz().initFrameSize(c.W, c.H);
+        gz().initFrameSize(c.W, c.H, gz::PixelFormat::Rgba32F);
         gz().perspective(c.fovy, float(c.W) / float(c.H), c.n, c.f);
         gz().disable(GZ_DEPTH_TEST | GZ_LIGHTING);
     }
@@ -887,7 +887,7 @@ TEST_P(RasterTest, DepthIsMinusNdcZUnderPerspective) {
 TEST_P(RasterTest, RowZeroIsTop) {
     const int W = 40, H = 30;
     gz().clearColor({0, 0, 0, 0});
-    gz().initFrameSize(W, H);
+    gz().initFrameSize(W, H, gz::PixelFormat::Rgba32F);
     gz().orthographic(-1, 1, -1, 1, -1, 1);
     gz().enable(GZ_DEPTH_TEST);
     gz().drawMesh(triangleMesh({{{{-0.5, 0.25, 0.3}, {0.5, 0.25, 0.3}, {0, 0.75, 0.3}}}}, kRed));

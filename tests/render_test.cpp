@@ -1,8 +1,8 @@
 // Whole images: both backends bit for bit, both against the textbook reference, thread counts,
 // and the seed's four teapot images.
+#include "io/tris.h"
 #include "pipeline/limits.h"
 #include "scenes.h"
-#include "io/tris.h"
 
 #include <gtest/gtest.h>
 
@@ -140,6 +140,63 @@ TEST(RandomScenes, MatchAcrossBackendsAndReference) {
         EXPECT_LE(off[b], 1u) << describe(allBackends()[b]) << ": pixels off by more than 1/255";
 }
 
+// An RGBA8 frame (the default) holds what 8-bit files hold: its image is the RGBA32F frame's
+// image of the same rendering quantized value by value with toUnorm8, on every backend and ISA
+// level. The oracle is the scalar toUnorm8 here, whatever code resolves the RGBA8 frame.
+void expectRgba8IsQuantizedFloat(SceneSpec scene, const std::string& what) {
+    for (const gz::Options& o : allBackends()) {
+        scene.format = gz::PixelFormat::Rgba32F;
+        const gz::Image floats = renderGz(scene, o);
+        scene.format = gz::PixelFormat::Rgba8;
+        const gz::Image bytes = renderGz(scene, o);
+        ASSERT_EQ(floats.format(), gz::PixelFormat::Rgba32F);
+        ASSERT_EQ(bytes.format(), gz::PixelFormat::Rgba8) << what;
+        ASSERT_EQ(bytes.width(), scene.width);
+        ASSERT_EQ(bytes.height(), scene.height);
+        size_t differ = 0, first = 0;
+        for (size_t i = 0; i < floats.data().size(); ++i)
+            if (bytes.bytes()[i] != gz::toUnorm8(floats.data()[i])) first = differ++ ? first : i;
+        EXPECT_EQ(differ, 0u) << what << " " << describe(o) << ": first at pixel " << first / 4
+                              << " channel " << first % 4 << ": " << int(bytes.bytes()[first])
+                              << " for " << floats.data()[first];
+    }
+}
+
+TEST(FrameFormats, Rgba8IsTheFloatFrameQuantizedOnTheSeedScene) {
+    for (bool phong : {false, true})
+        for (int image : {1, 2})
+            expectRgba8IsQuantizedFloat(seedScene(teapot(), phong, image),
+                                        std::string(phong ? "Phong" : "Gouraud") +
+                                            std::to_string(image));
+}
+
+// The random scenes of every mode; then sparse ones, whose untouched tiles hold the clear color
+// lazily (resolved from the clear value, not from a tile's planes), with a clear color outside
+// [0, 1] and between two 8-bit steps.
+TEST(FrameFormats, Rgba8IsTheFloatFrameQuantizedOnRandomScenes) {
+    uint32_t seed = 40;
+    for (bool perspective : {false, true})
+        for (int mode = 0; mode < 3; ++mode)
+            for (bool depth : {true, false}) {
+                const uint32_t s = seed++;
+                expectRgba8IsQuantizedFloat(randomScene(s, perspective, mode > 0, mode == 2, depth),
+                                            "random " + std::to_string(s));
+            }
+    for (int mode = 0; mode < 3; ++mode) {
+        SceneSpec sparse = randomScene(seed++, false, mode > 0, mode == 2, true);
+        sparse.width = 300, sparse.height = 200; // 5 x 4 tiles, the corners untouched
+        sparse.draws[0].mesh = randomMesh(seed, 30, 0.6f);
+        sparse.clearColor = {-0.25f, 0.3f, 1.7f, 0.5f};
+        expectRgba8IsQuantizedFloat(sparse, "sparse mode " + std::to_string(mode));
+        sparse.format = gz::PixelFormat::Rgba8;
+        const gz::Image img = renderGz(sparse, {});
+        for (auto [x, y] : {std::pair{0, 0}, {299, 0}, {0, 199}, {299, 199}})
+            EXPECT_EQ(std::vector<uint8_t>(img.pixel8(x, y), img.pixel8(x, y) + 4),
+                      (std::vector<uint8_t>{0, 77, 255, 128}))
+                << "corner " << x << "," << y << " holds the clear color";
+    }
+}
+
 // The CPU time in ns each thread of this process has run, by thread id (Linux schedstat); empty
 // where the kernel does not keep it.
 std::map<long, uint64_t> threadCpuTimes() {
@@ -232,7 +289,7 @@ TEST(Draws, ImmediateModeEqualsDrawMesh) {
     SceneSpec empty = scene;
     empty.draws[0].mesh = gz::Mesh{};
     gz::Gz gz;
-    gz.initFrameSize(scene.width, scene.height);
+    gz.initFrameSize(scene.width, scene.height, scene.format);
     gz.clearColor(scene.clearColor);
     gz.clear();
     const DrawSpec& d = scene.draws[0];
@@ -387,7 +444,7 @@ gz::Mesh quad(float x0, float y0, float x1, float y1, float z, float r, float g,
 TEST(Clears, PartialClearsActOnEveryTileDrawnOrNot) {
     for (const gz::Options& o : gztest::allBackends()) {
         gz::Gz gz(o);
-        gz.initFrameSize(200, 150); // 4x3 tiles
+        gz.initFrameSize(200, 150, gz::PixelFormat::Rgba32F); // 4x3 tiles
         gz.enable(gz::GZ_DEPTH_TEST);
         gz.clearColor({0.1f, 0.2f, 0.3f, 1});
         gz.clear();

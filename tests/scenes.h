@@ -72,6 +72,9 @@ struct DrawSpec {
 
 struct SceneSpec {
     int width = 0, height = 0;
+    // The frame's format. Tests compare the shading's floats bit for bit, so RGBA32F unless a
+    // test asks for the API's default, RGBA8.
+    gz::PixelFormat format = gz::PixelFormat::Rgba32F;
     glm::vec4 clearColor{0, 0, 0, 1};
     float clearDepth = -1;
     std::vector<DrawSpec> draws;
@@ -86,7 +89,7 @@ inline gzref::Mat4 toRef(const glm::dmat4& m) {
 
 // Renders the scene with a Gz (from initFrameSize on) and finishes the rendering.
 inline void drawScene(gz::Gz& gz, const SceneSpec& s) {
-    gz.initFrameSize(s.width, s.height);
+    gz.initFrameSize(s.width, s.height, s.format);
     gz.clearColor(s.clearColor);
     gz.clearDepth(s.clearDepth);
     gz.clear();
@@ -104,7 +107,7 @@ inline void drawScene(gz::Gz& gz, const SceneSpec& s) {
     gz.finish();
 }
 
-// Renders with the engine through the facade.
+// Renders with the engine through the facade; the image is in the scene's format.
 inline gz::Image renderGz(const SceneSpec& s, const gz::Options& o,
                           std::vector<float>* depth = nullptr, gz::FrameStats* stats = nullptr) {
     gz::Gz gz(o);
@@ -185,9 +188,13 @@ inline gzref::Image renderReference(const SceneSpec& s) {
     return gzref::render(f);
 }
 
+// The same format, size and values, bit for bit (floats by their bits: -0 is not 0, a NaN equals
+// itself).
 inline bool sameBits(const gz::Image& a, const gz::Image& b) {
-    return a.width() == b.width() && a.height() == b.height() &&
-           std::memcmp(a.data().data(), b.data().data(), a.data().size() * sizeof(float)) == 0;
+    if (a.format() != b.format() || a.width() != b.width() || a.height() != b.height())
+        return false;
+    if (a.format() == gz::PixelFormat::Rgba8) return a.bytes() == b.bytes();
+    return std::memcmp(a.data().data(), b.data().data(), a.data().size() * sizeof(float)) == 0;
 }
 
 // How an engine image differs from the reference, both quantized to 8 bits as saved.
@@ -203,11 +210,12 @@ struct Agreement {
 inline Agreement compare(const gz::Image& img, const gzref::Image& ref) {
     Agreement a;
     a.pixels = size_t(img.width()) * img.height();
+    const std::vector<uint8_t> bytes = img.toRgba8(); // either format
     double sq = 0;
     for (size_t p = 0; p < a.pixels; ++p) {
         int worst = 0;
         for (int c = 0; c < 4; ++c) {
-            const int x = gz::toUnorm8(img.data()[p * 4 + c]);
+            const int x = bytes[p * 4 + c];
             const int y = gz::toUnorm8(float(ref.rgba[p * 4 + c]));
             worst = std::max(worst, std::abs(x - y));
             if (c < 3) sq += double(x - y) * (x - y);

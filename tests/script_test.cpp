@@ -406,10 +406,10 @@ TEST(ScriptRun, RepeatReRendersEachFrameAndSavesOnce) {
         // Stats come from the first rendering, which the repeats do not change.
         EXPECT_EQ(r.triangles, once.reports[i].triangles);
         EXPECT_EQ(r.fragments, once.reports[i].fragments);
-        EXPECT_EQ(repeated.images[i].data(), once.images[i].data());
+        EXPECT_EQ(repeated.images[i].bytes(), once.images[i].bytes()); // RGBA8: the default
     }
     // The second frame's triangle lies 0.5 to the right of where it was drawn untranslated.
-    EXPECT_NE(once.images[0].data(), once.images[1].data());
+    EXPECT_NE(once.images[0].bytes(), once.images[1].bytes());
     const glm::dmat4 moved = glm::translate(glm::dmat4(1.0), glm::dvec3(0.5, 0, 0));
     EXPECT_EQ(a.modelMatrix(), moved);
     EXPECT_EQ(b.modelMatrix(), moved);

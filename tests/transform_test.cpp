@@ -228,7 +228,7 @@ class TransformRender : public testing::TestWithParam<Variant> {
         // Pixel space (see raster_test.cpp): orthographic(0, W, 0, H, -1, 1) with identity view
         // puts eye (x, y) at screen (x, H - y), pixel (px, py) sampled at (px+.5, py+.5).
         gz_->clearColor({0, 0, 0, 0});
-        gz_->initFrameSize(W, H);
+        gz_->initFrameSize(W, H, PixelFormat::Rgba32F);
         gz_->orthographic(0, W, 0, H, -1, 1);
     }
 

@@ -614,7 +614,7 @@ class GlPeer {
         const auto vec3 = [](const float* v) { return glm::dvec3(v[0], v[1], v[2]); };
         glm::dmat4& model = st_.modelStack.back();
         switch (c.op) {
-        case Op::InitFrameSize:
+        case Op::InitFrameSize: // llvmpipe renders RGBA8 whatever format Gz's frame has
             frame_.resize(int(a[0]), int(a[1]));
             useFrame();
             clear(gz::GZ_COLOR_BUFFER | gz::GZ_DEPTH_BUFFER);
@@ -787,13 +787,13 @@ double psnrRgb(const std::vector<uint8_t>& a, const std::vector<uint8_t>& b) {
     return 10 * std::log10(255.0 * 255.0 / mse);
 }
 
+// llvmpipe's frame as an RGBA8 image: its bytes, saved as they are.
 gz::Image toImage(const PeerFrame& f) {
-    gz::Image image(f.width, f.height);
+    gz::Image image(f.width, f.height, gz::PixelFormat::Rgba8);
     for (int y = 0; y < f.height; ++y) {
         for (int x = 0; x < f.width; ++x) {
             const uint8_t* in = &f.rgba[(size_t(y) * f.width + x) * 4];
-            float* out = image.pixel(x, y);
-            for (int c = 0; c < 4; ++c) out[c] = in[c] / 255.f;
+            std::copy(in, in + 4, image.pixel8(x, y));
         }
     }
     return image;
@@ -853,6 +853,8 @@ int run(const Cli& cli) {
         const PeerFrame& l = frames[i];
         if (g.image.width() != l.width || g.image.height() != l.height)
             throw std::runtime_error(names[i] + ": Gz and llvmpipe frame sizes differ");
+        // Gz's image as its 8-bit file holds it, in either frame format (an RGBA8 frame's own
+        // bytes; an RGBA32F frame's floats quantized as saved), against llvmpipe's RGBA8 buffer.
         const double psnr = psnrRgb(g.image.toRgba8(), l.rgba);
         const double speedup = l.msMedian / g.report.msMedian;
         const std::string size = std::to_string(l.width) + "x" + std::to_string(l.height);

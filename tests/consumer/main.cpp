@@ -121,11 +121,15 @@ void embedding() {
 
 // A 32x32 frame looking down -z at the triangle (-1,-1), (1,-1), (-1,1) that fills the lower-left
 // half of the view; lit head-on (Phong), so every covered pixel is 0.05 + 0.3 + 0.6 = 0.95.
-gz::Image renderTriangle(gz::Backend backend) {
+// Without a format the frame is RGBA8, the default.
+gz::Image renderTriangle(gz::Backend backend, const gz::PixelFormat* format = nullptr) {
     gz::Options options;
     options.backend = backend;
     gz::Gz gz(options);
-    gz.initFrameSize(32, 32);
+    if (format)
+        gz.initFrameSize(32, 32, *format);
+    else
+        gz.initFrameSize(32, 32);
     gz.clearColor({0, 0, 0.25f, 1});
     gz.clear();
     gz.enable(gz::GZ_DEPTH_TEST | gz::GZ_LIGHTING);
@@ -144,6 +148,11 @@ gz::Image renderTriangle(gz::Backend backend) {
     const gz::FrameStats stats = gz.stats();
     gz::Image image = gz.toImage();
     check(stats.triangles == 1, "stats: one triangle submitted");
+    if (!format) {
+        check(image.format() == gz::PixelFormat::Rgba8, "the default frame is RGBA8");
+        return image;
+    }
+    check(image.format() == *format, "toImage() is in the frame's format");
 
     // Pixel (x, y) (row 0 at the top) has its center inside iff x < y; the 32 centers on the
     // diagonal lie on the edge, which the fill rule puts either all in or all out.
@@ -172,9 +181,14 @@ gz::Image renderTriangle(gz::Backend backend) {
 }
 
 void facade(const char* savePath) {
-    const gz::Image simd = renderTriangle(gz::Backend::Simd);
-    const gz::Image scalar = renderTriangle(gz::Backend::Scalar);
+    const gz::PixelFormat floats = gz::PixelFormat::Rgba32F;
+    const gz::Image simd = renderTriangle(gz::Backend::Simd, &floats);
+    const gz::Image scalar = renderTriangle(gz::Backend::Scalar, &floats);
     check(simd.data() == scalar.data(), "facade: Simd and Scalar images identical");
+    // The default RGBA8 frame holds what an 8-bit file of the float frame holds.
+    const gz::Image bytes = renderTriangle(gz::Backend::Simd);
+    check(bytes.bytes() == simd.toRgba8(), "RGBA8 frame = the RGBA32F frame through toUnorm8");
+    check(bytes.pixel8(0, 31)[0] == 242, "RGBA8 frame: round(255 * 0.95) = 242");
 
 #ifdef GZ_CONSUMER_IO
     // Gz::io: the frame written as a PNG (Gz's own encoder) and as an EXR (OpenImageIO, in the
@@ -187,7 +201,7 @@ void facade(const char* savePath) {
     exr.replace_extension(".exr");
     for (const std::filesystem::path& p : {path, exr}) {
         std::filesystem::remove(p);
-        simd.save(p.string());
+        (p == exr ? simd : bytes).save(p.string()); // the float image's EXR, the 8-bit one's PNG
         std::string head(4, '\0');
         std::ifstream(p, std::ios::binary).read(head.data(), 4);
         check(head == (p == exr ? std::string("\x76\x2f\x31\x01") : std::string("\x89PNG")),
@@ -226,10 +240,10 @@ void meshImport() {
     gz.orthographic(-1, 1, -1, 1, -1, 1);
     gz.disable(gz::GZ_LIGHTING);
     gz.drawMesh(mesh);
-    const gz::Image image = gz.toImage();
+    const gz::Image image = gz.toImage(); // RGBA8: red 0.5 is 128 (127.5 rounded up)
     size_t lit = 0;
     for (int y = 0; y < 16; ++y)
-        for (int x = 0; x < 16; ++x) lit += image.pixel(x, y)[0] == 0.5f;
+        for (int x = 0; x < 16; ++x) lit += image.pixel8(x, y)[0] == 128;
     check(lit == 256, "drawMesh: the square covers the whole frame");
     std::printf("gz_consumer: loadMesh read %zu vertices, %zu triangles; %zu of 256 pixels lit\n",
                 mesh.vertexCount(), mesh.triangleCount(), lit);

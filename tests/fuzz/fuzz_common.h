@@ -60,7 +60,14 @@ struct Outcome {
     std::string error;
 };
 
-inline void addImage(gz::Gz& gz, Outcome& out) { out.buffers.push_back(gz.toImage().data()); }
+// An image's values as floats: an RGBA32F image's own, an RGBA8 image's bytes (0..255, exact).
+inline std::vector<float> values(const gz::Image& image) {
+    if (image.format() == gz::PixelFormat::Rgba32F) return image.data();
+    const std::vector<uint8_t>& bytes = image.bytes();
+    return std::vector<float>(bytes.begin(), bytes.end());
+}
+
+inline void addImage(gz::Gz& gz, Outcome& out) { out.buffers.push_back(values(gz.toImage())); }
 inline void addDepth(gz::Gz& gz, Outcome& out) { out.buffers.push_back(gz.depthImage()); }
 
 // Runs `render(gz, outcome)` on a fresh Gz. A gz::Error ends the rendering and is recorded;
@@ -128,12 +135,12 @@ template <class Render> std::string checkBackendsAgree(Render&& render) {
     return error;
 }
 
-// A small scene around any mesh: one frame in perspective with depth test and lighting, drawn
-// Gouraud then Phong (rotated), and one orthographic frame without lighting (drawn through
-// begin/addVertex/end when the mesh has no indices). Mesh coordinates
+// A small scene around any mesh: one RGBA32F frame in perspective with depth test and lighting,
+// drawn Gouraud then Phong (rotated), and one orthographic frame without lighting (drawn through
+// begin/addVertex/end when the mesh has no indices) in RGBA8, the default. Mesh coordinates
 // are whatever the input says, so clipping, the guard band and huge values all get exercised.
 inline void renderMesh(gz::Gz& gz, const gz::Mesh& mesh, Outcome& out) {
-    gz.initFrameSize(40, 24);
+    gz.initFrameSize(40, 24, gz::PixelFormat::Rgba32F);
     gz.clearColor({0.1f, 0.2f, 0.3f, 1.f});
     gz.clearDepth(-100.f);
     gz.enable(gz::GZ_DEPTH_TEST | gz::GZ_LIGHTING);
@@ -152,7 +159,7 @@ inline void renderMesh(gz::Gz& gz, const gz::Mesh& mesh, Outcome& out) {
     addDepth(gz, out);
 
     gz.disable(gz::GZ_LIGHTING);
-    gz.clear();
+    gz.initFrameSize(40, 24); // RGBA8; the same size keeps the state, and clears
     gz.lookAt({0, 0, 5}, {0, 0, 0}, {0, 1, 0});
     gz.orthographic(-2, 2, -1.5f, 1.5f, 1, 10);
     if (mesh.indices.empty()) {

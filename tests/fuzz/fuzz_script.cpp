@@ -85,7 +85,7 @@ void runScript(const gz::script::Script& script, gz::Gz& gz, gzfuzz::Outcome& ou
     host.loadMesh = tinyMesh;
     host.save = [&](const gz::Image& image, const std::string&) {
         if (image.width() < 1 || image.height() < 1) gzfuzz::bug("saved an empty image");
-        out.buffers.push_back(image.data());
+        out.buffers.push_back(gzfuzz::values(image)); // in the script's format
     };
     gz::script::RunOptions options;
     options.repeat = 1; // each saved frame is rendered again from a snapshot

@@ -26,7 +26,8 @@
 //   behind everything. The depth test keeps a fragment when it is strictly nearer than the stored
 //   one (OpenGL's GL_LESS); with the test disabled fragments always land and depth is not written.
 //   Inside, depth is stored as that same float.
-// - Saved images have row 0 at the top; 8-bit files hold clamp(c, 0, 1) rounded to 0..255.
+// - Saved images have row 0 at the top; 8-bit files hold clamp(c, 0, 1) rounded to 0..255,
+//   which is what an RGBA8 frame (the default) holds.
 //
 // Drawing is deferred: end() and drawMesh() run the vertex stage and triangle setup and bin the
 // triangles into 64x64 screen tiles; the tiles are shaded (in parallel, in submission order per
@@ -82,8 +83,12 @@ class Gz {
     Backend backend() const;
     int threads() const; // the rendering threads in use
 
-    // Frame: 1 <= width, height <= 8192. Resets the buffers to the clear values.
-    void initFrameSize(int width, int height);
+    // Frame: 1 <= width, height <= 8192, and the format of its colors (gz/image.h): RGBA8, the
+    // default, holds what 8-bit files hold (each value clamped to [0, 1] and rounded to 0..255,
+    // exactly as Image::toRgba8() quantizes the RGBA32F frame's image of the same rendering);
+    // RGBA32F keeps unclamped floats (for EXR and HDR files, or to read the shading's values).
+    // Depth is a float in either. Resets the buffers to the clear values.
+    void initFrameSize(int width, int height, PixelFormat format = PixelFormat::Rgba8);
     void clearColor(const glm::vec4& rgba);
     void clearDepth(float depth);
     void clear(unsigned buffers = GZ_COLOR_BUFFER | GZ_DEPTH_BUFFER);
@@ -128,7 +133,10 @@ class Gz {
     // Draws a whole mesh with the current state (no per-vertex calls).
     void drawMesh(const Mesh& mesh);
 
-    // Finishes pending work and resolves the frame.
+    // Finishes pending work and resolves the frame into an Image of the frame's format:
+    // RGBA8 unless initFrameSize asked for RGBA32F. (Before pixel formats, toImage() always
+    // returned floats; Image::pixel() and data() now throw gz::Error on an RGBA8 image: read it
+    // with pixel8(), bytes(), value() or toRgba8(), or initialize an RGBA32F frame.)
     Image toImage();
     // Depth buffer in API units (row 0 at the top), after finishing pending work.
     std::vector<float> depthImage();

@@ -156,11 +156,14 @@ Isa Gz::isa() const { return impl_->isa; }
 Backend Gz::backend() const { return impl_->options.backend; }
 int Gz::threads() const { return impl_->threads; }
 
-void Gz::initFrameSize(int width, int height) {
+void Gz::initFrameSize(int width, int height, PixelFormat format) {
     if (width < 1 || height < 1 || width > limits::kMaxFrameSize || height > limits::kMaxFrameSize)
         throw Error("frame size must be 1.." + std::to_string(limits::kMaxFrameSize) +
                     " pixels a side, got " + std::to_string(width) + "x" + std::to_string(height));
-    impl_->frame.resize(width, height);
+    if (format != PixelFormat::Rgba8 && format != PixelFormat::Rgba32F)
+        throw Error("initFrameSize: expected the pixel format PixelFormat::Rgba8 or Rgba32F, got " +
+                    std::to_string(unsigned(format)));
+    impl_->frame.resize(width, height, format);
     impl_->bins.resize(impl_->frame.tilesX(), impl_->frame.tilesY());
     impl_->st.frameReady = true;
     const glm::vec4& c = impl_->st.clearColor;

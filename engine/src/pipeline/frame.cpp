@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <atomic>
 #include <stdexcept>
+#include <type_traits>
 #include <utility>
 
 #include <tbb/blocked_range.h>
@@ -20,8 +21,10 @@ using limits::kStampW;
 using limits::kTileOrder;
 using limits::kTileSize;
 
-void Frame::resize(int width, int height) {
-    if (width == width_ && height == height_) return; // keep the buffers (the caller clears)
+void Frame::resize(int width, int height, PixelFormat format) {
+    // The same frame: keep the buffers (the caller clears).
+    if (width == width_ && height == height_ && format == format_) return;
+    format_ = format;
     width_ = width;
     height_ = height;
     tilesX_ = (width + kTileSize - 1) / kTileSize;
@@ -98,29 +101,43 @@ template <class F> void Frame::forEachStamp(tbb::task_arena& arena, LazyPlane pl
 }
 
 Image Frame::resolve(tbb::task_arena& arena) const {
-    Image img(width_, height_);
-    forEachStamp(arena, kLazyColor,
-                 [&](int x, int y, const StampData& s, int columns, int rows, bool lazyTile) {
-                     const auto put = [&](int i, int j) {
-                         float* p = img.pixel(x + i, y + j);
-                         if (lazyTile) {
-                             for (int c = 0; c < 4; ++c) p[c] = clearRgba_[c];
+    Image img(width_, height_, format_);
+    if (empty()) return img;
+    // Writes the frame through `base` (pixel (0, 0) of the image: floats or bytes), each value
+    // converted by `convert`.
+    const auto resolveInto = [&](auto* base, auto convert) {
+        using T = std::remove_pointer_t<decltype(base)>;
+        T clear[4];
+        for (int c = 0; c < 4; ++c) clear[c] = convert(clearRgba_[c]);
+        forEachStamp(arena, kLazyColor,
+                     [&](int x, int y, const StampData& s, int columns, int rows, bool lazyTile) {
+                         const auto put = [&](int i, int j) {
+                             T* p = base + (size_t(y + j) * width_ + size_t(x + i)) * 4;
+                             if (lazyTile) {
+                                 for (int c = 0; c < 4; ++c) p[c] = clear[c];
+                                 return;
+                             }
+                             const int lane = limits::kStampLane.lane[j][i];
+                             p[0] = convert(s.r[lane]);
+                             p[1] = convert(s.g[lane]);
+                             p[2] = convert(s.b[lane]);
+                             p[3] = convert(s.a[lane]);
+                         };
+                         if (columns == kStampW && rows == kStampH) { // constant lanes, unrolled
+                             for (int j = 0; j < kStampH; ++j)
+                                 for (int i = 0; i < kStampW; ++i) put(i, j);
                              return;
                          }
-                         const int lane = limits::kStampLane.lane[j][i];
-                         p[0] = s.r[lane];
-                         p[1] = s.g[lane];
-                         p[2] = s.b[lane];
-                         p[3] = s.a[lane];
-                     };
-                     if (columns == kStampW && rows == kStampH) { // constant lanes, unrolled
-                         for (int j = 0; j < kStampH; ++j)
-                             for (int i = 0; i < kStampW; ++i) put(i, j);
-                         return;
-                     }
-                     for (int j = 0; j < rows; ++j)
-                         for (int i = 0; i < columns; ++i) put(i, j);
-                 });
+                         for (int j = 0; j < rows; ++j)
+                             for (int i = 0; i < columns; ++i) put(i, j);
+                     });
+    };
+    // For now the frame stores floats in either format; an RGBA8 frame is converted as its
+    // image is made, value by value, the way toRgba8() converts an RGBA32F image.
+    if (format_ == PixelFormat::Rgba8)
+        resolveInto(img.pixel8(0, 0), [](float v) { return toUnorm8(v); });
+    else
+        resolveInto(img.pixel(0, 0), [](float v) { return v; });
     return img;
 }
 

@@ -21,11 +21,12 @@ namespace gz {
 
 class Frame {
   public:
-    // A new size makes every plane 0 (lazily: nothing is written); the same size keeps the
-    // planes as they are. Bins for the frame: resize(tilesX(), tilesY()).
-    void resize(int width, int height);
+    // A new size or format makes every plane 0 (lazily: nothing is written); the same size and
+    // format keep the planes as they are. Bins for the frame: resize(tilesX(), tilesY()).
+    void resize(int width, int height, PixelFormat format);
     int width() const { return width_; }
     int height() const { return height_; }
+    PixelFormat format() const { return format_; } // of the image resolve() makes
     int tilesX() const { return tilesX_; }
     int tilesY() const { return tilesY_; }
     bool empty() const { return width_ == 0; }
@@ -39,8 +40,9 @@ class Frame {
     // fills them, in the parallel render pass, right before the tile's triangles); tiles no
     // triangle touches are never written, and resolve reads the clear values for them.
     void clear(bool color, bool depth, const float rgba[4], float depthValue);
-    // The frame as a linear image, and its depth (row-major, row 0 at the top), converted tile
-    // by tile in parallel.
+    // The frame as a linear image in format(), and its depth (row-major, row 0 at the top),
+    // converted tile by tile in parallel. An RGBA8 frame's image holds toUnorm8 of each value
+    // the RGBA32F frame would hold.
     Image resolve(tbb::task_arena& arena) const;
     std::vector<float> resolveDepth(tbb::task_arena& arena) const;
 
@@ -50,6 +52,7 @@ class Frame {
     size_t tiles() const { return lazy_.size(); }
 
     int width_ = 0, height_ = 0, tilesX_ = 0, tilesY_ = 0;
+    PixelFormat format_ = PixelFormat::Rgba8;
     // Default-initialized: resizing writes nothing (a new frame's tiles hold their clear values
     // lazily, so no stamp is read before it is written).
     std::vector<StampData, Uninitialized<StampData>> stamps_; // tile-major, then stamp rows
