@@ -81,6 +81,37 @@ TEST_F(CliImages, OtherFormatsLoadTheModule) {
     EXPECT_TRUE(mentions(r.err, "libOpenImageIO")) << r.err;
 }
 
+// The frame's format does not change an 8-bit file: the RGBA8 frame (initFrameSize's default)
+// and the RGBA32F frame of one rendering write the same PNG, BMP, TGA, JPEG and PPM, byte for
+// byte. Float files differ: the RGBA32F frame keeps the clear color's 1.5 and -1, the RGBA8
+// frame holds 1 and 0 (its values over 255).
+TEST_F(CliImages, EightBitFilesAreTheSameFromEitherFrameFormat) {
+    const std::vector<std::string> formats = {"", " RGBA8", " RGBA32F"};
+    std::string text;
+    for (size_t f = 0; f < formats.size(); ++f) {
+        text += "initFrameSize 32 16" + formats[f] +
+                "\northographic -1 1 -1 1 -1 1\nclearColor 1.5 0.25 -1 0.5\nclear\n"
+                "draw tri.tris\n";
+        for (const std::string& name : kBuiltin) text += "save f" + std::to_string(f) + name + "\n";
+        text += "save f" + std::to_string(f) + "a.exr\n";
+    }
+    write(dir_ / "formats.scene", text);
+    const Result r = gzcli::runShell("env -u GZ_OIIO_MODULE " + quote(GZRENDER_PATH) + " " +
+                                         quote((dir_ / "formats.scene").string()) + " --quiet",
+                                     dir_);
+    ASSERT_EQ(r.code, 0) << r.err;
+    for (const std::string& name : kBuiltin) {
+        const std::string plain = readAll(dir_ / ("f0" + name));
+        EXPECT_GT(plain.size(), 0u) << name;
+        EXPECT_TRUE(readAll(dir_ / ("f1" + name)) == plain) << name << ": RGBA8 named or not";
+        EXPECT_TRUE(readAll(dir_ / ("f2" + name)) == plain) << name << ": RGBA32F";
+    }
+    const std::string exr8 = readAll(dir_ / "f0a.exr");
+    EXPECT_GT(exr8.size(), 0u);
+    EXPECT_TRUE(readAll(dir_ / "f1a.exr") == exr8);
+    EXPECT_FALSE(readAll(dir_ / "f2a.exr") == exr8) << "the RGBA32F frame's EXR keeps 1.5 and -1";
+}
+
 TEST_F(CliImages, TheEnvironmentVariableNamesTheModule) {
     fs::create_directories(dir_ / "elsewhere");
     fs::copy_file(GZ_OIIO_MODULE_PATH, dir_ / "elsewhere/m.so");

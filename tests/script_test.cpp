@@ -182,6 +182,31 @@ TEST(ScriptErrors, FrameSizeMustBeAnIntegerInRange) {
     EXPECT_EQ(argsOf(parseOne("initFrameSize 8192 1")), (std::vector<float>{8192, 1}));
 }
 
+// initFrameSize W H [RGBA8|RGBA32F]: the frame's pixel format, RGBA8 without the word; enum words
+// take an optional GZ_ as the others do.
+TEST(ScriptParse, InitFrameSizeTakesAPixelFormat) {
+    const Command plain = parseOne("initFrameSize 320 240");
+    EXPECT_EQ(plain.flags, unsigned(PixelFormat::Rgba8));
+    const Command floats = parseOne("initFrameSize 320 240 RGBA32F");
+    EXPECT_EQ(floats.op, Op::InitFrameSize);
+    EXPECT_EQ(argsOf(floats), (std::vector<float>{320, 240}));
+    EXPECT_EQ(floats.flags, unsigned(PixelFormat::Rgba32F));
+    EXPECT_EQ(parseOne("initFrameSize 1 2 RGBA8").flags, unsigned(PixelFormat::Rgba8));
+    EXPECT_EQ(parseOne("initFrameSize 1 2   GZ_RGBA32F  # floats").flags,
+              unsigned(PixelFormat::Rgba32F));
+}
+
+TEST(ScriptErrors, AnUnknownPixelFormatNamesTheLine) {
+    expectParseError("clear\n\ninitFrameSize 4 4 RGBA16F", "bad.scene:3: ",
+                     "expected RGBA8 or RGBA32F for initFrameSize, found 'RGBA16F'");
+    expectParseError("initFrameSize 4 4 rgba8", "bad.scene:1: ", "found 'rgba8'");
+    expectParseError("initFrameSize 4 4 8", "bad.scene:1: ", "found '8'");
+    expectParseError("initFrameSize 4 4 RGBA8 RGBA8", "bad.scene:1: ",
+                     "expected 2 to 3 arguments for initFrameSize (W H [RGBA8|RGBA32F]), found 4");
+    expectParseError("initFrameSize 4 RGBA8", "bad.scene:1: ",
+                     "expected an integer 1..8192 for H of initFrameSize, found 'RGBA8'");
+}
+
 TEST(ScriptErrors, RangesCheckedAtParseTime) {
     expectParseError("material 0.1 -0.3 0.6 3", "bad.scene:1: ", "expected kD >= 0, found '-0.3'");
     expectParseError("material 0.1 0.3 0.6 -1", "bad.scene:1: ", "expected s >= 0");
@@ -356,6 +381,27 @@ TEST(ScriptRun, SavesIntoTheOutputFolderAndReportsEachFrame) {
     EXPECT_EQ(out.reports[1].triangles, 2u);
     EXPECT_GT(out.reports[0].fragments, 0u);
     EXPECT_EQ(out.images[0].width(), 16);
+}
+
+// Each frame's image is in the format its initFrameSize names (RGBA8 without one); the RGBA8
+// image of a rendering is its RGBA32F image through toUnorm8.
+TEST(ScriptRun, SavedImagesAreInTheFramesFormat) {
+    const std::string draw = "orthographic -1 1 -1 1 -1 1\nclearColor 1.5 -0.5 0.3\nclear\n"
+                             "draw tri.tris\nsave a.png\n";
+    Recorder rec;
+    Gz gz;
+    run(parse("initFrameSize 16 8 RGBA32F\n" + draw + "initFrameSize 16 8\n" + draw +
+                  "initFrameSize 16 8 RGBA8\n" + draw,
+              "run.scene"),
+        gz, {}, rec.host());
+    ASSERT_EQ(rec.images.size(), 3u);
+    EXPECT_EQ(rec.images[0].format(), PixelFormat::Rgba32F);
+    EXPECT_EQ(rec.images[1].format(), PixelFormat::Rgba8);
+    EXPECT_EQ(rec.images[2].format(), PixelFormat::Rgba8);
+    EXPECT_EQ(rec.images[0].pixel(0, 0)[0], 1.5f); // the clear color, unclamped
+    EXPECT_EQ(rec.images[1].bytes(), rec.images[0].toRgba8());
+    EXPECT_EQ(rec.images[2].bytes(), rec.images[0].toRgba8());
+    EXPECT_GT(rec.reports[0].fragments, 0u);
 }
 
 // Repeats re-render each frame from a snapshot of the state before it. Each frame moves the

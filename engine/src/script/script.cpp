@@ -2,7 +2,7 @@
 //
 // Syntax: one command per line, `#` to the end of the line is a comment, blank lines are fine.
 // Command names are exactly as below; enum words are upper case, with or without `GZ_`.
-//   initFrameSize W H              integers 1..8192
+//   initFrameSize W H [FORMAT]     integers 1..8192; FORMAT RGBA8 (the default) or RGBA32F
 //   clearColor r g b [a]           clearDepth d
 //   enable|disable DEPTH_TEST|LIGHTING ...
 //   shadeModel GOURAUD|PHONG       addLight dx dy dz r g b      clearLights
@@ -17,8 +17,8 @@
 // A path is one word, or "double quoted" to hold spaces or `#`.
 #include "script/script.h"
 
-#include "pipeline/limits.h"
 #include "io/tris.h"
+#include "pipeline/limits.h"
 
 #include <algorithm>
 #include <array>
@@ -44,7 +44,7 @@ struct Spec {
 };
 
 constexpr Spec kSpecs[] = {
-    {"initFrameSize", Op::InitFrameSize, Kind::Numbers, 2, 2, "W H"},
+    {"initFrameSize", Op::InitFrameSize, Kind::Numbers, 2, 3, "W H [RGBA8|RGBA32F]"},
     {"clearColor", Op::ClearColor, Kind::Numbers, 3, 4, "r g b [a]"},
     {"clearDepth", Op::ClearDepth, Kind::Numbers, 1, 1, "d"},
     {"enable", Op::Enable, Kind::Words, 1, -1, "DEPTH_TEST|LIGHTING ..."},
@@ -75,6 +75,8 @@ struct Word {
 constexpr Word kCapabilities[] = {{"DEPTH_TEST", GZ_DEPTH_TEST}, {"LIGHTING", GZ_LIGHTING}};
 constexpr Word kShadeModels[] = {{"GOURAUD", GZ_GOURAUD}, {"PHONG", GZ_PHONG}};
 constexpr Word kBuffers[] = {{"COLOR_BUFFER", GZ_COLOR_BUFFER}, {"DEPTH_BUFFER", GZ_DEPTH_BUFFER}};
+constexpr Word kFormats[] = {{"RGBA8", unsigned(PixelFormat::Rgba8)},
+                             {"RGBA32F", unsigned(PixelFormat::Rgba32F)}};
 
 bool isSpace(char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\v' || c == '\f'; }
 
@@ -190,11 +192,13 @@ class LineParser {
         const auto what = [&](size_t i) {
             return argName(spec.usage, i) + " of " + std::string(spec.name);
         };
+        if (spec.op == Op::InitFrameSize) { // W H [FORMAT]
+            for (size_t i = 0; i < 2; ++i) c.args[i] = float(frameSize(args[i], what(i)));
+            c.argCount = 2;
+            c.flags = args.size() == 3 ? wordValue(spec, args[2]) : unsigned(PixelFormat::Rgba8);
+            return;
+        }
         for (size_t i = 0; i < args.size(); ++i) {
-            if (spec.op == Op::InitFrameSize) {
-                c.args[i] = float(frameSize(args[i], what(i)));
-                continue;
-            }
             switch (text::parseNumber(args[i], c.args[i])) {
             case text::NumberStatus::Ok:
                 break;
@@ -269,6 +273,7 @@ class LineParser {
         std::span<const Word> words = kCapabilities;
         if (spec.op == Op::ShadeModel) words = kShadeModels;
         if (spec.op == Op::Clear) words = kBuffers;
+        if (spec.op == Op::InitFrameSize) words = kFormats;
         const std::string_view bare = word.starts_with("GZ_") ? word.substr(3) : word;
         for (const Word& w : words) {
             if (w.name == bare) return w.value;
@@ -363,7 +368,7 @@ class Runner {
         const float* a = c.args;
         switch (c.op) {
         case Op::InitFrameSize:
-            gz_.initFrameSize(int(a[0]), int(a[1]));
+            gz_.initFrameSize(int(a[0]), int(a[1]), PixelFormat(c.flags));
             break;
         case Op::ClearColor:
             gz_.clearColor({a[0], a[1], a[2], a[3]});

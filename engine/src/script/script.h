@@ -45,7 +45,7 @@ struct Command {
     float args[10] = {}; // numeric arguments, in order; clearColor and color always have 4
     int argCount = 0;    // (a missing alpha is 1)
     unsigned flags = 0;  // Enable/Disable: GzCapability bits; Clear: GzBuffer bits;
-                         // ShadeModel: GzShadeModel
+                         // ShadeModel: GzShadeModel; InitFrameSize: PixelFormat
     std::string path;    // Draw: resolved against the script's folder; Save: as written
 };
 
