@@ -14,12 +14,13 @@ namespace gz {
 using limits::kPixelsPerTile;
 using limits::kTileSize;
 
-void Frame::resize(int width, int height, ColorFormat format) {
+void Frame::resize(int width, int height, PixelFormat format) {
     if (width == width_ && height == height_ && format == format_)
         return; // keep the buffers (the caller clears)
     width_ = width;
     height_ = height;
     format_ = format;
+    colorFormat_ = format == PixelFormat::Rgba8 ? ColorFormat::Rgba8 : ColorFormat::Rgba32F;
     tilesX_ = (width + kTileSize - 1) / kTileSize;
     tilesY_ = (height + kTileSize - 1) / kTileSize;
     const size_t tiles = size_t(tilesX_) * size_t(tilesY_);
@@ -45,7 +46,7 @@ FragmentCounts Frame::render(const Kernels& kernels, Bins& bins, tbb::task_arena
                         if (tris.empty()) continue;
                         TileJob job{depth_.data() + tile * kPixelsPerTile,
                                     color_.data() + tile * colorFloatsPerTile(),
-                                    format_,
+                                    colorFormat_,
                                     int(tile % tilesX_) * kTileSize,
                                     int(tile / tilesX_) * kTileSize,
                                     width_,
@@ -106,32 +107,19 @@ void Frame::resolveInto(const Kernels& kernels, tbb::task_arena& arena, bool dep
 }
 
 Image Frame::resolve(const Kernels& kernels, tbb::task_arena& arena) const {
-    Image img(width_, height_);
-    auto* out = reinterpret_cast<unsigned char*>(img.pixel(0, 0));
-    if (format_ == ColorFormat::Rgba32F) {
-        resolveInto(kernels, arena, false, format_, color_.data(), colorFloatsPerTile(), out,
-                    4 * sizeof(float));
-        return img;
-    }
-    const std::vector<uint8_t> bytes = resolveRgba8(kernels, arena);
-    for (size_t i = 0; i < bytes.size(); ++i) img.pixel(0, 0)[i] = float(bytes[i]) / 255.f;
+    Image img(width_, height_, format_);
+    if (format_ == PixelFormat::Rgba8)
+        resolveInto(kernels, arena, false, colorFormat_, color_.data(), colorFloatsPerTile(),
+                    img.pixel8(0, 0), 4);
+    else
+        resolveInto(kernels, arena, false, colorFormat_, color_.data(), colorFloatsPerTile(),
+                    reinterpret_cast<unsigned char*>(img.pixel(0, 0)), 4 * sizeof(float));
     return img;
-}
-
-std::vector<uint8_t> Frame::resolveRgba8(const Kernels& kernels, tbb::task_arena& arena) const {
-    std::vector<uint8_t> bytes(size_t(width_) * size_t(height_) * 4);
-    if (format_ == ColorFormat::Rgba8) {
-        resolveInto(kernels, arena, false, format_, color_.data(), colorFloatsPerTile(),
-                    bytes.data(), 4);
-        return bytes;
-    }
-    const Image img = resolve(kernels, arena);
-    return img.toRgba8();
 }
 
 std::vector<float> Frame::resolveDepth(const Kernels& kernels, tbb::task_arena& arena) const {
     std::vector<float> d(size_t(width_) * size_t(height_));
-    resolveInto(kernels, arena, true, format_, depth_.data(), kPixelsPerTile,
+    resolveInto(kernels, arena, true, colorFormat_, depth_.data(), kPixelsPerTile,
                 reinterpret_cast<unsigned char*>(d.data()), sizeof(float));
     return d;
 }

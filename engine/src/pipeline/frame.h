@@ -23,14 +23,14 @@ namespace gz {
 
 class Frame {
   public:
-    // A new size or format makes every plane 0 (lazily: nothing is written); the same keeps
-    // the planes as they are. Bins for the frame: resize(tilesX(), tilesY()).
-    void resize(int width, int height, ColorFormat format = ColorFormat::Rgba32F);
+    // A new size or format makes every plane 0 (lazily: nothing is written); the same size and
+    // format keep the planes as they are. Bins for the frame: resize(tilesX(), tilesY()).
+    void resize(int width, int height, PixelFormat format);
     int width() const { return width_; }
     int height() const { return height_; }
     int tilesX() const { return tilesX_; }
     int tilesY() const { return tilesY_; }
-    ColorFormat format() const { return format_; }
+    PixelFormat format() const { return format_; } // of the image resolve() makes
     bool empty() const { return width_ == 0; }
 
     // Renders every triangle pending in `bins` (binned for this frame's tiles), then releases
@@ -42,13 +42,11 @@ class Frame {
     // fills them, in the parallel render pass, right before the tile's triangles); tiles no
     // triangle touches are never written, and resolve reads the clear values for them.
     void clear(bool color, bool depth, const float rgba[4], float depthValue);
-    // The frame's colors as a linear image of 4 floats per pixel (an RGBA8 frame's values are
-    // its bytes / 255), and its depth (row-major, row 0 at the top), tile by tile in parallel.
+    // The frame as a linear image in format(), and its depth (row-major, row 0 at the top),
+    // tile by tile in parallel, each tile by the kernels' resolve. An RGBA8 frame holds
+    // toUnorm8 of each value the RGBA32F frame would hold.
     Image resolve(const Kernels& kernels, tbb::task_arena& arena) const;
     std::vector<float> resolveDepth(const Kernels& kernels, tbb::task_arena& arena) const;
-    // The frame's colors as RGBA8 bytes (row-major, row 0 at the top; an RGBA32F frame's floats
-    // rounded as toUnorm8 rounds them).
-    std::vector<uint8_t> resolveRgba8(const Kernels& kernels, tbb::task_arena& arena) const;
 
   private:
     // Runs kernels.resolve on every tile's plane (color or depth) into `out`, `bytes` per pixel.
@@ -58,11 +56,12 @@ class Frame {
     bool lazy(size_t tile, LazyPlane plane) const { return (lazy_[tile] & plane) != 0; }
     size_t tiles() const { return lazy_.size(); }
     size_t colorFloatsPerTile() const {
-        return limits::kPairsPerTile * colorFloatsPerPair(format_);
+        return limits::kPairsPerTile * colorFloatsPerPair(colorFormat_);
     }
 
     int width_ = 0, height_ = 0, tilesX_ = 0, tilesY_ = 0;
-    ColorFormat format_ = ColorFormat::Rgba32F;
+    PixelFormat format_ = PixelFormat::Rgba8;
+    ColorFormat colorFormat_ = ColorFormat::Rgba8; // the same, as the kernels name it
     // Default-initialized: resizing writes nothing (a new frame's tiles hold their clear values
     // lazily, so no plane is read before it is written). Tile-major, then pair-major.
     std::vector<float, Uninitialized<float>> depth_, color_;
