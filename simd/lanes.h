@@ -440,4 +440,66 @@ struct Scalar {
     static F permute(F v, Perm) { return v; }
 };
 
+// Four int64 lanes, for exact integer work on a triangle's edges: AVX2's 64-bit lanes where the
+// build has them (FMA builds have AVX2), else four scalars. Integers are exact either way, so
+// both give the same values; the kernels use it at every width.
+struct Int64x4 {
+#if GZ_ISA_FMA
+    __m256i v;
+    static Int64x4 fromInt32(const int32_t* p) { // p[0..3]
+        return {_mm256_cvtepi32_epi64(_mm_loadu_si128(reinterpret_cast<const __m128i*>(p)))};
+    }
+    static Int64x4 load(const int64_t* p) {
+        return {_mm256_loadu_si256(reinterpret_cast<const __m256i*>(p))};
+    }
+    static Int64x4 splat(int64_t x) { return {_mm256_set1_epi64x(x)}; }
+    // Each lane's low 32 bits, signed, times m's (products of two int32 are exact in int64).
+    static Int64x4 mul32(Int64x4 a, Int64x4 m) { return {_mm256_mul_epi32(a.v, m.v)}; }
+    static Int64x4 add(Int64x4 a, Int64x4 b) { return {_mm256_add_epi64(a.v, b.v)}; }
+    // The lanes below zero, as bits; and a's lanes where m's are, else 0.
+    static unsigned negative(Int64x4 a) {
+        return unsigned(_mm256_movemask_pd(
+            _mm256_castsi256_pd(_mm256_cmpgt_epi64(_mm256_setzero_si256(), a.v))));
+    }
+    static Int64x4 min0(Int64x4 a) { // min(a, 0)
+        return {_mm256_and_si256(a.v, _mm256_cmpgt_epi64(_mm256_setzero_si256(), a.v))};
+    }
+    static Int64x4 max0(Int64x4 a) { // max(a, 0)
+        return {_mm256_andnot_si256(_mm256_cmpgt_epi64(_mm256_setzero_si256(), a.v), a.v)};
+    }
+    void store(int64_t* p) const { _mm256_storeu_si256(reinterpret_cast<__m256i*>(p), v); }
+#else
+    int64_t v[4];
+    static Int64x4 fromInt32(const int32_t* p) { return {{p[0], p[1], p[2], p[3]}}; }
+    static Int64x4 load(const int64_t* p) { return {{p[0], p[1], p[2], p[3]}}; }
+    static Int64x4 splat(int64_t x) { return {{x, x, x, x}}; }
+    static Int64x4 mul32(Int64x4 a, Int64x4 m) {
+        Int64x4 r;
+        for (int i = 0; i < 4; ++i) r.v[i] = int64_t(int32_t(a.v[i])) * int64_t(int32_t(m.v[i]));
+        return r;
+    }
+    static Int64x4 add(Int64x4 a, Int64x4 b) {
+        Int64x4 r;
+        for (int i = 0; i < 4; ++i) r.v[i] = a.v[i] + b.v[i];
+        return r;
+    }
+    static unsigned negative(Int64x4 a) {
+        unsigned bits = 0;
+        for (int i = 0; i < 4; ++i) bits |= unsigned(a.v[i] < 0) << i;
+        return bits;
+    }
+    static Int64x4 min0(Int64x4 a) {
+        for (int64_t& x : a.v) x = x < 0 ? x : 0;
+        return a;
+    }
+    static Int64x4 max0(Int64x4 a) {
+        for (int64_t& x : a.v) x = x > 0 ? x : 0;
+        return a;
+    }
+    void store(int64_t* p) const {
+        for (int i = 0; i < 4; ++i) p[i] = v[i];
+    }
+#endif
+};
+
 } // namespace gz::GZ_ISA

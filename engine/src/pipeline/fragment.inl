@@ -8,11 +8,13 @@
 // every bit shading each fragment as it was drawn would: fragments that later ones hide are
 // never interpolated or lit.
 //
-// Per step of a pair, the written lanes of one triangle at a time: the perspective-correct
-// barycentrics from the triangle's planes (the raster's own operations), then for a Color draw
-// the interpolated colors, for a Phong draw the lit ones. A Phong step wholly of one triangle is
-// lit in place; one split between triangles has its lanes packed into a FragmentQueue, lit on
-// full vectors there and spread back.
+// The pixels pending here are those a Phong fragment wrote last (a Color fragment's colors are
+// interpolated by the raster as it passes the depth test, at the same barycentrics: measured
+// faster than a second pass over them, bench/README.md). Per step of a pair, the pending lanes
+// of one triangle at a time: the perspective-correct barycentrics from the triangle's planes
+// (the raster's own operations), the interpolated varyings and the lighting. A step wholly of
+// one triangle is lit in place; one split between triangles has its lanes packed into a
+// FragmentQueue, lit on full vectors there and spread back.
 
 // Varying k at barycentrics (b1, b2): v0 + b1 (v1 - v0) + b2 (v2 - v0), the same operations
 // wherever a fragment's varyings are interpolated.
@@ -22,34 +24,6 @@ inline typename L::F interpolate(const TriSetup& t, int k, typename L::F b1, typ
     const float* v = t.varyings;
     const int n = t.varyingCount;
     return L::madd(b2, F(v[2 * n + k]), L::madd(b1, F(v[n + k]), F(v[k])));
-}
-
-// The 8-bit value of each lane as gz/image.h toUnorm8 gives it: clamp to [0, 1] (NaN to 0:
-// max keeps its second operand when unordered), then v * 255 + 1/2 truncated, multiply and add
-// rounded apart as toUnorm8 rounds them.
-template <class L> inline typename L::I unorm8(typename L::F v) {
-    using F = typename L::F;
-    const F c = L::min(L::max(v, F(0.f)), F(1.f));
-    return L::truncToInt(c * F(255.f) + F(0.5f));
-}
-
-// Stores the colors of lanes `mask` of a pair's step at `lane` in the frame's format (raster.h).
-template <class L, ColorFormat Format>
-inline void storeColor(float* pairColor, int lane, typename L::M mask, typename L::F r,
-                       typename L::F g, typename L::F b, typename L::F a) {
-    using I = typename L::I;
-    float* p = pairColor + lane;
-    if constexpr (Format == ColorFormat::Rgba32F) {
-        constexpr int n = limits::kPairSize;
-        L::store(p, L::select(mask, r, L::load(p)));
-        L::store(p + n, L::select(mask, g, L::load(p + n)));
-        L::store(p + 2 * n, L::select(mask, b, L::load(p + 2 * n)));
-        L::store(p + 3 * n, L::select(mask, a, L::load(p + 3 * n)));
-    } else {
-        const I word = unorm8<L>(r) | L::shiftLeft(unorm8<L>(g), 8) |
-                       L::shiftLeft(unorm8<L>(b), 16) | L::shiftLeft(unorm8<L>(a), 24);
-        L::store(p, L::select(mask, L::asFloat(word), L::load(p)));
-    }
 }
 
 // Phong fragments between their varyings and the lighting: the pending lanes of a step that
@@ -145,11 +119,6 @@ uint64_t shadeVisible(const TileJob& tile, const Visibility& vis) {
                 const F b1 = planeAt<L>(t.q1, planeRow<L>(t.q1, fy), fx) * invW;
                 const F b2 = planeAt<L>(t.q2, planeRow<L>(t.q2, fy), fx) * invW;
                 const auto field = [&](int k) { return interpolate<L>(t, k, b1, b2); };
-                if (ds.mode == FragMode::Color) {
-                    storeColor<L, Format>(color, lane, L::fromBits(bits), field(kR), field(kG),
-                                          field(kB), field(kA));
-                    continue;
-                }
                 lit += unsigned(__builtin_popcount(bits));
                 if (bits == stepLanes) { // the whole step: lit in place
                     F r, g, b, a;

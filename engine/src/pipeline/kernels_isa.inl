@@ -3,12 +3,16 @@
 #include "pipeline/kernels.h"
 #include "simd/lanes.h"
 
+#include <cstddef>
+
 namespace gz::GZ_ISA {
 
 // In dependency order (each block apart so that include sorting keeps it).
 #include "pipeline/shade.inl"
 
 #include "pipeline/vertex.inl"
+
+#include "pipeline/color.inl"
 
 #include "pipeline/raster.inl"
 

@@ -20,6 +20,10 @@
 // a triangle visits then lie inside it). Each: value = a*px + b*py + c, covered if >= 0.
 inline constexpr int kRasterEdges = 5;
 
+// 0, 1, 2, ... in lanes (the lanes' pair columns when the raster classifies a row's pairs).
+alignas(64) inline constexpr int32_t kLaneIndex[limits::kMaxLanes] = {0, 1, 2,  3,  4,  5,  6,  7,
+                                                                      8, 9, 10, 11, 12, 13, 14, 15};
+
 // Integer min/max of this ISA's own (std::min/max instantiations would be shared between ISAs;
 // for the same reason bits are counted with the builtin, not std::popcount).
 inline constexpr int64_t minI(int64_t a, int64_t b) { return a < b ? a : b; }
@@ -163,172 +167,265 @@ template <class L> bool DepthBounds::hides(const TriSetup& t, const TileJob& til
     return hides<L>(tile.depth, bound, x0, y0, x1, y1);
 }
 
-// The depth test and the visibility stores of one pair (its pixels at fx, the planes' row
-// parts in depthRow), lanes in `cover` (Full: every lane, no mask computed). Returns the
-// fragments written.
-template <class L, bool DepthTest, bool Full, class Cover>
-inline uint64_t visiblePair(float* depth, float* id, uint16_t& written, typename L::F tag,
-                            const typename L::F (&depthRow)[limits::kPairSize / L::size],
-                            const typename L::F (&fx)[limits::kPairSize / L::size],
-                            const Plane& depthPlane, const Cover& cover) {
+// The depth test of one unit (RasterUnit below: its depths at `depth`, its pixels at fx, the
+// depth plane's row part in depthRow), on the lanes in `cover` (Full: every lane, no mask
+// computed); write(step, mask, bits) then stores what the triangle leaves on the lanes that
+// pass. Returns the fragments written.
+template <class L, bool DepthTest, bool Full, class Cover, class Write, int steps>
+inline uint64_t visiblePair(float* depth, const typename L::F (&depthRow)[steps],
+                            const typename L::F (&fx)[steps], const Plane& depthPlane,
+                            const Cover& cover, const Write& write) {
     using F = typename L::F;
-    constexpr int W = L::size, steps = limits::kPairSize / W;
+    constexpr int W = L::size;
     uint64_t count = 0;
     for (int step = 0; step < steps; ++step) {
         const int lane = step * W;
-        const F z = planeAt<L>(depthPlane, depthRow[step], fx[step]);
-        if constexpr (Full && !DepthTest) {
-            L::store(id + lane, tag);
-            written = uint16_t(written | (((1u << W) - 1) << lane));
-            count += W;
-            continue;
+        typename L::M mask;
+        if constexpr (DepthTest) {
+            const F z = planeAt<L>(depthPlane, depthRow[step], fx[step]);
+            const F old = L::load(depth + lane);
+            // One branch on coverage and depth together (a separate one on coverage alone
+            // made the teapot's raster 10% slower).
+            if constexpr (Full)
+                mask = z > old;
+            else
+                mask = cover(step) & (z > old);
+            if (!L::any(mask)) continue;
+            L::store(depth + lane, L::select(mask, z, old));
+        } else if constexpr (Full) {
+            mask = L::fromBits((1u << W) - 1);
         } else {
-            typename L::M mask;
-            if constexpr (DepthTest) {
-                const F old = L::load(depth + lane);
-                // One branch on coverage and depth together (a separate one on coverage alone
-                // made the teapot's raster 10% slower).
-                if constexpr (Full)
-                    mask = z > old;
-                else
-                    mask = cover(step) & (z > old);
-                if (!L::any(mask)) continue;
-                L::store(depth + lane, L::select(mask, z, old));
-            } else {
-                mask = cover(step);
-                if (!L::any(mask)) continue;
-            }
-            L::store(id + lane, L::select(mask, tag, L::load(id + lane)));
-            const unsigned bits = L::bits(mask);
-            written = uint16_t(written | (bits << lane));
-            count += uint64_t(__builtin_popcount(bits));
+            mask = cover(step);
+            if (!L::any(mask)) continue;
         }
+        const unsigned bits = L::bits(mask);
+        write(step, mask, bits);
+        count += uint64_t(__builtin_popcount(bits));
     }
     return count;
 }
 
+// The raster's unit of work at L's width: a pair (8x2) at 16 lanes, else a stamp (4x2, half a
+// pair: a narrower step is not worth a pair's second half where small triangles do not reach
+// it), taken in `steps` steps of L::size lanes (the unit's lanes are the first of kPairLane).
+template <class L> struct RasterUnit {
+    static constexpr int w = L::size >= limits::kPairSize ? limits::kPairW : limits::kStampW;
+    static constexpr int h = limits::kPairH;
+    static constexpr int lanes = w * h;
+    static constexpr int steps = lanes / L::size;
+    static constexpr int perRow = limits::kTileSize / w;
+    static_assert(lanes % L::size == 0 && perRow <= 32, "whole steps; a row's units in 32 bits");
+};
+
 // Rasterizes triangle t (index `index` in the tile's list) into the tile's depth and
-// visibility buffer. Returns the fragments written.
-template <class L, bool DepthTest, int Edges>
+// visibility buffer (a Phong triangle) or its colors (a Color one). Returns the fragments
+// written.
+template <class L, bool DepthTest, FragMode Mode, ColorFormat Format, int Edges>
 uint64_t drawTriangle(const TriSetup& t, uint32_t index, const TileJob& tile, Visibility& vis) {
     using F = typename L::F;
     using I = typename L::I;
-    constexpr int W = L::size;
-    constexpr int steps = limits::kPairSize / W;
-    constexpr int kPairW = limits::kPairW, kPairH = limits::kPairH;
+    using U = RasterUnit<L>;
+    constexpr int W = L::size, steps = U::steps, UW = U::w, UH = U::h;
 
-    // The pairs the triangle's bounds touch inside this tile, relative to the tile.
+    // The units the triangle's bounds touch inside this tile, relative to the tile.
     const int x0 = int(maxI(t.minX - tile.x0, 0)), y0 = int(maxI(t.minY - tile.y0, 0));
     const int x1 = int(minI(t.maxX - tile.x0, limits::kTileSize - 1));
     const int y1 = int(minI(t.maxY - tile.y0, limits::kTileSize - 1));
     if (x0 > x1 || y0 > y1) return 0;
-    const int px0 = x0 / kPairW, px1 = x1 / kPairW, py0 = y0 / kPairH, py1 = y1 / kPairH;
-    const int ox = px0 * kPairW, oy = py0 * kPairH; // the region's first pixel
-    const int spanX = (px1 + 1) * kPairW - 1 - ox, spanY = (py1 + 1) * kPairH - 1 - oy;
-
-    int64_t ea[kRasterEdges], eb[kRasterEdges], ec[kRasterEdges];
-    for (int e = 0; e < 3; ++e) ea[e] = t.a[e], eb[e] = t.b[e], ec[e] = t.c[e];
-    ea[3] = -1, eb[3] = 0, ec[3] = tile.frameW - 1; // px <= frameW - 1
-    ea[4] = 0, eb[4] = -1, ec[4] = tile.frameH - 1; // py <= frameH - 1
+    const int ux0 = x0 / UW, ux1 = x1 / UW, uy0 = y0 / UH, uy1 = y1 / UH;
+    const int ox = ux0 * UW, oy = uy0 * UH; // the region's first pixel
+    const int spanX = (ux1 + 1) * UW - 1 - ox, spanY = (uy1 + 1) * UH - 1 - oy;
 
     // Classify over the region; keep partial edges as int32 (limits.h bounds them), their value
     // at the region's first pixel in e0. An edge all-in over the region is dropped (a = b = e0
-    // = 0: always covered).
+    // = 0: always covered). The triangle's three edges at once, in int64 lanes (exact).
     int32_t a[Edges], b[Edges], e0[Edges];
-    for (int e = 0; e < Edges; ++e) {
-        const int64_t base = ea[e] * (tile.x0 + ox) + eb[e] * (tile.y0 + oy) + ec[e];
-        const int64_t lo = base + minI(ea[e] * spanX, 0) + minI(eb[e] * spanY, 0);
-        const int64_t hi = base + maxI(ea[e] * spanX, 0) + maxI(eb[e] * spanY, 0);
+    {
+        static_assert(offsetof(TriSetup, b) == offsetof(TriSetup, a) + 12 &&
+                          offsetof(TriSetup, c) == offsetof(TriSetup, b) + 12 &&
+                          offsetof(TriSetup, minX) == offsetof(TriSetup, c) + 24,
+                      "lane 3 of each load reads the next field (ignored)");
+        using V = Int64x4;
+        const V ca = V::fromInt32(t.a), cb = V::fromInt32(t.b), cc = V::load(t.c);
+        const V base = V::add(
+            V::add(V::mul32(ca, V::splat(tile.x0 + ox)), V::mul32(cb, V::splat(tile.y0 + oy))), cc);
+        const V as = V::mul32(ca, V::splat(spanX)), bs = V::mul32(cb, V::splat(spanY));
+        if (V::negative(V::add(base, V::add(V::max0(as), V::max0(bs)))) & 7u) return 0;
+        const unsigned partial = V::negative(V::add(base, V::add(V::min0(as), V::min0(bs))));
+        alignas(32) int64_t at[4];
+        base.store(at);
+        for (int e = 0; e < 3; ++e) {
+            const bool p = partial >> e & 1u;
+            a[e] = p ? t.a[e] : 0;
+            b[e] = p ? t.b[e] : 0;
+            e0[e] = p ? int32_t(at[e]) : 0;
+        }
+    }
+    // The frame's right and bottom borders: px <= frameW - 1, py <= frameH - 1.
+    for (int e = 3; e < Edges; ++e) {
+        const int64_t ea = e == 3 ? -1 : 0, eb = e == 3 ? 0 : -1;
+        const int64_t ec = e == 3 ? tile.frameW - 1 : tile.frameH - 1;
+        const int64_t base = ea * (tile.x0 + ox) + eb * (tile.y0 + oy) + ec;
+        const int64_t lo = base + minI(ea * spanX, 0) + minI(eb * spanY, 0);
+        const int64_t hi = base + maxI(ea * spanX, 0) + maxI(eb * spanY, 0);
         if (hi < 0) return 0;
         const bool allIn = lo >= 0;
-        a[e] = allIn ? 0 : int32_t(ea[e]);
-        b[e] = allIn ? 0 : int32_t(eb[e]);
+        a[e] = allIn ? 0 : int32_t(ea);
+        b[e] = allIn ? 0 : int32_t(eb);
         e0[e] = allIn ? 0 : int32_t(base);
     }
-    // Per-lane offsets of each edge inside a pair, and each edge's reach over a block (8x8
-    // pixels from its top-left one): the least and greatest of a*dx + b*dy, dx, dy in [0, 7].
+    // Per-lane offsets of each edge inside a unit, and each edge's reach over a unit (from its
+    // top-left pixel): the least and greatest of a*dx + b*dy over the unit's pixels.
     I laneOffset[Edges][steps];
-    int32_t blockLo[Edges], blockHi[Edges];
+    int32_t unitLo[Edges], unitHi[Edges];
     for (int e = 0; e < Edges; ++e) {
         for (int step = 0; step < steps; ++step)
             laneOffset[e][step] = I(a[e]) * L::loadI(&limits::kPairLaneX[step * W]) +
                                   I(b[e]) * L::loadI(&limits::kPairLaneY[step * W]);
-        constexpr int reach = DepthBounds::kBlock - 1;
-        blockLo[e] = int32_t(minI(a[e], 0) * reach + minI(b[e], 0) * reach);
-        blockHi[e] = int32_t(maxI(a[e], 0) * reach + maxI(b[e], 0) * reach);
+        unitLo[e] = int32_t(minI(a[e], 0) * (UW - 1) + minI(b[e], 0) * (UH - 1));
+        unitHi[e] = int32_t(maxI(a[e], 0) * (UW - 1) + maxI(b[e], 0) * (UH - 1));
     }
+    // A row's units are classified in lanes, lane c for the region's unit column c: each edge
+    // at the unit's top-left pixel plus its least (colLo) and greatest (colHi) reach over the
+    // unit, OR-ed over the edges (negative where some edge is).
+    // A region of one or two units a row is not classified (every unit taken as partial):
+    // on small triangles that costs more than it saves.
+    constexpr int kChunks = W < U::perRow ? U::perRow / W : 1;
+    const bool classify = ux1 - ux0 >= 2;
+    I colLo[Edges][kChunks], colHi[Edges][kChunks];
+    if (classify)
+        for (int e = 0; e < Edges; ++e)
+            for (int chunk = 0; chunk < kChunks; ++chunk) {
+                const I column = L::loadI(&kLaneIndex[chunk * W]) * I(a[e] * UW);
+                colLo[e][chunk] = column + I(unitLo[e]);
+                colHi[e][chunk] = column + I(unitHi[e]);
+            }
+    const uint32_t columns = uint32_t((uint64_t(2) << (ux1 - ux0)) - 1); // the region's units
 
     const F refX(t.refX), refY(t.refY);
     const F tag = L::asFloat(I(int32_t(index))); // the triangle, in the visibility buffer
+    // A Color triangle's colors, v0 and the differences to v1 and v2, in lanes.
+    F vv0[4], vd1[4], vd2[4];
+    if constexpr (Mode == FragMode::Color) {
+        const float* v = t.varyings;
+        const int n = t.varyingCount;
+        for (int k = kR; k <= kA; ++k)
+            vv0[k] = F(v[k]), vd1[k] = F(v[n + k]), vd2[k] = F(v[2 * n + k]);
+    }
+    I stride[Edges]; // an edge's change from one unit to the next
+    for (int e = 0; e < Edges; ++e) stride[e] = I(a[e] * UW);
+    const F unitWidth = F(float(UW));
     uint64_t written = 0;
-    constexpr int blockPairRows = DepthBounds::kPairRows;
-    // Blocks row by row: a block row is four pair rows, of which [r0, r1] lie in the region.
-    for (int by = py0 / blockPairRows; by <= py1 / blockPairRows; ++by) {
-        const int r0 = int(maxI(py0, by * blockPairRows));
-        const int r1 = int(minI(py1, by * blockPairRows + blockPairRows - 1));
-        // Each block of the row (one per pair column): full, partial or out, from the edges'
-        // values at its top-left pixel.
-        uint32_t full = 0, some = 0; // bit (px - px0)
-        const int blockY = by * DepthBounds::kBlock - oy;
-        for (int px = px0; px <= px1; ++px) {
-            const int blockX = px * kPairW - ox;
-            bool in = true, out = false;
-            for (int e = 0; e < Edges; ++e) {
-                const int32_t corner = e0[e] + a[e] * blockX + b[e] * blockY;
-                out = out || corner + blockHi[e] < 0;
-                in = in && corner + blockLo[e] >= 0;
+    for (int r = uy0; r <= uy1; ++r) {
+        // The row's units classified: out (some edge negative at every pixel), full (every
+        // edge non-negative at every pixel: no edge test) or partial. For a convex triangle the
+        // units it reaches in a row are contiguous: [first, last].
+        int32_t rowAt[Edges]; // the edges at the region's first column, on this row
+        for (int e = 0; e < Edges; ++e) rowAt[e] = e0[e] + b[e] * (r * UH - oy);
+        uint32_t reached = columns, full = 0; // bit (ux - ux0)
+        if (classify) {
+            reached = 0;
+            for (int chunk = 0; chunk < kChunks; ++chunk) {
+                I hi = I(rowAt[0]) + colHi[0][chunk], lo = I(rowAt[0]) + colLo[0][chunk];
+                for (int e = 1; e < Edges; ++e) {
+                    hi = hi | (I(rowAt[e]) + colHi[e][chunk]);
+                    lo = lo | (I(rowAt[e]) + colLo[e][chunk]);
+                }
+                reached |= L::bits(L::nonNegative(hi)) << (chunk * W);
+                full |= L::bits(L::nonNegative(lo)) << (chunk * W);
             }
-            if (out) continue;
-            (in ? full : some) |= 1u << (px - px0);
+            reached &= columns, full &= columns;
         }
-        if ((full | some) == 0) continue;
+        if (reached == 0) continue;
+        const int first = __builtin_ctz(reached), last = 31 - __builtin_clz(reached);
 
-        for (int r = r0; r <= r1; ++r) {
-            // The planes' row parts for this pair row, per step (fy exact: an integer in float
-            // minus refY, one rounding, as everywhere the planes are evaluated).
-            const int py = tile.y0 + r * kPairH;
-            F depthRow[steps];
-            for (int step = 0; step < steps; ++step) {
-                const F fy = (F(float(py)) + L::load(&limits::kPairLaneYf[step * W])) - refY;
-                depthRow[step] = planeRow<L>(t.depth, fy);
+        // Per step, at the first unit reached: the edges in lanes, the lanes' pixel columns
+        // (exact integers in floats, so stepping them by the unit width is exact too), and the
+        // planes' row parts (fy exact: an integer minus refY, one rounding, as everywhere the
+        // planes are evaluated).
+        const int py = tile.y0 + r * UH;
+        F depthRow[steps], columnAt[steps], rwRow[steps], q1Row[steps], q2Row[steps];
+        I edgeAt[Edges][steps];
+        for (int step = 0; step < steps; ++step) {
+            const F fy = (F(float(py)) + L::load(&limits::kPairLaneYf[step * W])) - refY;
+            depthRow[step] = planeRow<L>(t.depth, fy);
+            if constexpr (Mode == FragMode::Color) {
+                rwRow[step] = planeRow<L>(t.rw, fy);
+                q1Row[step] = planeRow<L>(t.q1, fy);
+                q2Row[step] = planeRow<L>(t.q2, fy);
             }
-            const int rowY = r * kPairH - oy;
-            for (uint32_t left = full | some; left != 0; left &= left - 1) {
-                const int bit = __builtin_ctz(left), px = px0 + bit;
-                const int pair = r * limits::kPairsPerTileRow + px;
-                float* depth = tile.depth + pair * limits::kPairSize;
-                float* id = vis.id + pair * limits::kPairSize;
+            columnAt[step] =
+                F(float(tile.x0 + (ux0 + first) * UW)) + L::load(&limits::kPairLaneXf[step * W]);
+            for (int e = 0; e < Edges; ++e)
+                edgeAt[e][step] = I(rowAt[e] + a[e] * (first * UW)) + laneOffset[e][step];
+        }
+        for (int bit = first; bit <= last; ++bit) {
+            if (reached >> bit & 1u) {
+                // The unit's place in the tile's pair-major buffers.
+                const int x = (ux0 + bit) * UW;
+                const int pair = r * limits::kPairsPerTileRow + x / limits::kPairW;
+                const int unitLane = x % limits::kPairW / limits::kStampW * limits::kStampSize;
+                float* depth = tile.depth + pair * limits::kPairSize + unitLane;
+                uint16_t& pairWritten = vis.written[pair];
                 F fx[steps];
-                for (int step = 0; step < steps; ++step)
-                    fx[step] = (F(float(tile.x0 + px * kPairW)) +
-                                L::load(&limits::kPairLaneXf[step * W])) -
-                               refX;
+                for (int step = 0; step < steps; ++step) fx[step] = columnAt[step] - refX;
+                // What a passing fragment leaves: a Phong one its triangle in the visibility
+                // buffer, for the fragment stage; a Color one its interpolated color, at once
+                // (no fragment stage: the pixel is not pending).
+                const auto write = [&](int step, typename L::M mask, unsigned bits) {
+                    const int lane = unitLane + step * W;
+                    if constexpr (Mode == FragMode::Phong) {
+                        float* id = vis.id + pair * limits::kPairSize + lane;
+                        L::store(id, L::select(mask, tag, L::load(id)));
+                        pairWritten = uint16_t(pairWritten | (bits << lane));
+                    } else {
+                        // Perspective-correct barycentrics, as the fragment stage takes them.
+                        const F invW = reciprocal<L>(planeAt<L>(t.rw, rwRow[step], fx[step]));
+                        const F b1 = planeAt<L>(t.q1, q1Row[step], fx[step]) * invW;
+                        const F b2 = planeAt<L>(t.q2, q2Row[step], fx[step]) * invW;
+                        const auto value = [&](int k) {
+                            return L::madd(b2, vd2[k], L::madd(b1, vd1[k], vv0[k]));
+                        };
+                        storeColor<L, Format>(
+                            tile.color + size_t(pair) * colorFloatsPerPair(Format), lane, mask,
+                            value(kR), value(kG), value(kB), value(kA));
+                        pairWritten = uint16_t(pairWritten & ~(bits << lane));
+                    }
+                };
                 if (full >> bit & 1u) {
                     const auto all = [](int) { return true; };
-                    written += visiblePair<L, DepthTest, true>(depth, id, vis.written[pair], tag,
-                                                               depthRow, fx, t.depth, all);
-                    continue;
+                    written +=
+                        visiblePair<L, DepthTest, true>(depth, depthRow, fx, t.depth, all, write);
+                } else {
+                    const auto cover = [&](int step) {
+                        I edge = edgeAt[0][step];
+                        for (int e = 1; e < Edges; ++e) edge = edge | edgeAt[e][step];
+                        return L::nonNegative(edge);
+                    };
+                    written += visiblePair<L, DepthTest, false>(depth, depthRow, fx, t.depth, cover,
+                                                                write);
                 }
-                // The edges at this pair, in lanes.
-                const int pairX = px * kPairW - ox;
-                int32_t at[Edges];
-                for (int e = 0; e < Edges; ++e) at[e] = e0[e] + a[e] * pairX + b[e] * rowY;
-                const auto cover = [&](int step) {
-                    I edge = I(at[0]) + laneOffset[0][step];
-                    for (int e = 1; e < Edges; ++e) edge = edge | (I(at[e]) + laneOffset[e][step]);
-                    return L::nonNegative(edge);
-                };
-                written += visiblePair<L, DepthTest, false>(depth, id, vis.written[pair], tag,
-                                                            depthRow, fx, t.depth, cover);
+            }
+            for (int step = 0; step < steps; ++step) {
+                for (int e = 0; e < Edges; ++e) edgeAt[e][step] = edgeAt[e][step] + stride[e];
+                columnAt[step] = columnAt[step] + unitWidth;
             }
         }
     }
     return written;
 }
 
-template <class L, int Edges>
+template <class L, bool DepthTest, ColorFormat Format, int Edges>
+uint64_t drawTriangleMode(const TriSetup& t, uint32_t index, const DrawStateK& ds,
+                          const TileJob& tile, Visibility& vis) {
+    return ds.mode == FragMode::Color
+               ? drawTriangle<L, DepthTest, FragMode::Color, Format, Edges>(t, index, tile, vis)
+               : drawTriangle<L, DepthTest, FragMode::Phong, Format, Edges>(t, index, tile, vis);
+}
+
+template <class L, ColorFormat Format, int Edges>
 uint64_t drawTriangleState(const TriSetup& t, uint32_t index, const DrawStateK& ds,
                            const TileJob& tile, Visibility& vis) {
-    return ds.depthTest ? drawTriangle<L, true, Edges>(t, index, tile, vis)
-                        : drawTriangle<L, false, Edges>(t, index, tile, vis);
+    return ds.depthTest ? drawTriangleMode<L, true, Format, Edges>(t, index, ds, tile, vis)
+                        : drawTriangleMode<L, false, Format, Edges>(t, index, ds, tile, vis);
 }

@@ -60,9 +60,9 @@ template <class L, ColorFormat Format> FragmentCounts renderTileFormat(const Til
             continue;
         }
         const auto index = uint32_t(i);
-        const uint64_t written = borders
-                                     ? drawTriangleState<L, kRasterEdges>(t, index, ds, tile, vis)
-                                     : drawTriangleState<L, 3>(t, index, ds, tile, vis);
+        const uint64_t written =
+            borders ? drawTriangleState<L, Format, kRasterEdges>(t, index, ds, tile, vis)
+                    : drawTriangleState<L, Format, 3>(t, index, ds, tile, vis);
         if (ds.depthTest && written != 0) bounds.wrote(t, tile, big);
         counts.written += written;
     }
