@@ -1,4 +1,4 @@
-// pipeline_limits.h — every size and precision the pipeline is built around, in one place.
+// limits.h — every size and precision the pipeline is built around, in one place.
 #pragma once
 
 #include <cstdint>
@@ -11,16 +11,14 @@ namespace gz::limits {
 inline constexpr int kTileOrder = 6;
 inline constexpr int kTileSize = 1 << kTileOrder;
 
-// A stamp is 4x2 pixels: two 2x2 quads side by side, the 8 lanes of one wide step. The
-// framebuffer stores each stamp's 8 depths and 8 of each color channel contiguously.
+// A stamp is 4x2 pixels: two 2x2 quads side by side, the 8 lanes of one AVX2 step (the raster's
+// unit below 16 lanes); two stamps make a pair (below).
 inline constexpr int kStampW = 4;
 inline constexpr int kStampH = 2;
 inline constexpr int kStampSize = kStampW * kStampH;
-inline constexpr int kStampsPerTileRow = kTileSize / kStampW;
-inline constexpr int kStampsPerTile = kTileSize * kTileSize / kStampSize;
 
 // Pixel offsets of a stamp's lanes: two 2x2 quads side by side (the kernels' lane order, and
-// so the framebuffer's order inside a stamp).
+// so the tile buffers' order inside a stamp).
 //   lane:  0 1 | 4 5
 //          2 3 | 6 7
 // (Not inline: the kernels load these by address, and an inline variable would be a weak
@@ -28,8 +26,6 @@ inline constexpr int kStampsPerTile = kTileSize * kTileSize / kStampSize;
 // unit keeps its own copy. tests/check_isa_symbols.cmake checks the objects.)
 alignas(32) constexpr int32_t kStampLaneX[kStampSize] = {0, 1, 0, 1, 2, 3, 2, 3};
 alignas(32) constexpr int32_t kStampLaneY[kStampSize] = {0, 0, 1, 1, 0, 0, 1, 1};
-alignas(32) constexpr float kStampLaneXf[kStampSize] = {0, 1, 0, 1, 2, 3, 2, 3};
-alignas(32) constexpr float kStampLaneYf[kStampSize] = {0, 0, 1, 1, 0, 0, 1, 1};
 
 // The inverse: the lane of the stamp's pixel (x, y), as kStampLane.lane[y][x].
 struct StampLanes {
@@ -42,13 +38,12 @@ consteval StampLanes makeStampLanes() {
     return s;
 }
 constexpr StampLanes kStampLane = makeStampLanes();
-// The tables are one layout: each lane a distinct pixel of the stamp, the float tables the same.
+// The tables are one layout: each lane a distinct pixel of the stamp.
 consteval bool stampLanesAgree() {
     bool seen[kStampSize] = {};
     for (int lane = 0; lane < kStampSize; ++lane) {
         const int x = kStampLaneX[lane], y = kStampLaneY[lane];
         if (x < 0 || x >= kStampW || y < 0 || y >= kStampH || seen[y * kStampW + x]) return false;
-        if (float(x) != kStampLaneXf[lane] || float(y) != kStampLaneYf[lane]) return false;
         if (kStampLane.lane[y][x] != lane) return false;
         seen[y * kStampW + x] = true;
     }

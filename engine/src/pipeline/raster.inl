@@ -1,17 +1,22 @@
 // raster.inl — what is visible in one tile (included by kernels_<isa>.cpp, inside gz::GZ_ISA).
 //
 // Consumes: a tile's triangles after setup, in submission order, and their draw states.
-// Produces: the tile's depth, and its visibility buffer: per pixel the index (in the tile's
-// list) of the triangle visible there, and per pair the pixels this pass wrote. fragment.inl
-// then shades each written pixel once, from the triangle the buffer names.
+// Produces: the tile's depth; for a Color draw its interpolated colors, in the frame's format,
+// as its fragments pass the depth test; for a Phong draw the visibility buffer: per pixel the
+// index (in the tile's list) of the triangle visible there, and per pair the pixels whose last
+// fragment is a Phong one. fragment.inl then shades each of those once, from the triangle the
+// buffer names.
 //
-// Per triangle, each edge is classified once against the region of pairs its bounds touch, in
-// int64 (all-out: skip the triangle; all-in: drop the edge). The region is walked by 8x8
-// blocks (a pair wide, four pairs tall): a block the remaining edges cover wholly takes no edge
-// test at all, one they miss costs nothing, the rest test their pairs lane by lane in int32.
-// A wide step covers L::size lanes of a pair; the depth test and the stores run on the whole
-// step under its mask. Triangles the depth test would reject at every pixel are skipped before
-// any of that, against a per-block lower bound of the stored depth (DepthBounds).
+// Per triangle, each edge is classified once against the region of units its bounds touch, in
+// int64 lanes (all-out: skip the triangle; all-in: drop the edge). A unit is 8x2 pixels at 16
+// lanes (a pair) and 4x2 below (a stamp: narrower lanes would waste a pair's second half on
+// small triangles). Row by row, each unit is classified in int32 lanes against the remaining
+// edges: one they miss costs nothing, one they cover wholly takes no edge test at all, the rest
+// test their pixels lane by lane (rows of one or two units skip the classification: it costs
+// more than it saves there). A step covers L::size lanes of a unit; the depth test and the
+// stores run on the whole step under its mask. Triangles the depth test would reject at every
+// pixel are skipped before any of that, against a per-block lower bound of the stored depth
+// (DepthBounds).
 
 // Up to five half-planes per triangle and tile: the three edges and the frame's right and bottom
 // borders, which matter only where pairs reach past the frame (its width is not a multiple of
