@@ -102,12 +102,15 @@ for arg, label in (("0", "one chunk (one thread)"), ("1048576", "1 MiB chunks in
 # Thread settings: one thread each (Gz --threads 1, LP_NUM_THREADS=1: llvmpipe's calling thread
 # bins while its one rasterizer thread draws), Gz --threads 1 against llvmpipe wholly on its
 # calling thread (LP_NUM_THREADS=0), and every core on both sides.
-ONE, ONE_LP0, ALL = "1", "1, LP 0", "all"
+ONE, ONE_LP0, ALL, ONE_AVX2 = "1", "1, LP 0", "all", "1, avx2"
+BEST_ISA = max((f.get("gz_isa", "") for f in frames), key=lambda i: i == "avx512")
 
 
 def setting(f):
     if f["gz_threads"] != 1:
         return ALL
+    if f.get("gz_isa", BEST_ISA) != BEST_ISA and f["llvmpipe_threads"] == 1:
+        return f"1, {f['gz_isa']}"
     return {0: ONE_LP0, 1: ONE}.get(f["llvmpipe_threads"], f"1, LP {f['llvmpipe_threads']}")
 
 
@@ -133,7 +136,9 @@ lines += ["", "## Whole 1920x1080 frames: Gz against Mesa llvmpipe", "",
           "`--threads 1` against `LP_NUM_THREADS=1` (the issue's one thread each; llvmpipe's "
           "calling thread bins while its rasterizer thread draws); 1, LP 0: against "
           "`LP_NUM_THREADS=0` (llvmpipe wholly on its calling thread); all: every core on both "
-          "sides. lp cores: llvmpipe's process CPU time over its wall time (median of the 11). "
+          "sides; 1, avx2 (on a CPU with AVX-512): one thread each, Gz at its avx2 level. Gz runs "
+          f"the best level the CPU has ({BEST_ISA}) otherwise. "
+          "lp cores: llvmpipe's process CPU time over its wall time (median of the 11). "
           "PSNR between the two images (8-bit RGB).", "",
           "| scene | triangles | threads | Gz | llvmpipe | lp cores | Gz speed-up | over the rounds "
           "| PSNR |",
@@ -142,7 +147,7 @@ with open(dat_path, "w") as dat:
     dat.write("# scene gz1 lp1 gz_all lp_all\n")
     names = list(dict.fromkeys(f["image"] for f in frames))
     for name in names:
-        for kind in (ONE, ONE_LP0, ALL):
+        for kind in (ONE, ONE_AVX2, ONE_LP0, ALL):
             if (name, kind) not in chosen:
                 continue
             f, lo, hi = chosen[(name, kind)]

@@ -33,7 +33,10 @@ for round in $(seq "$rounds"); do
     for scene in sphere_8k sphere_500k teapot_gouraud teapot_phong overdraw_4x; do
         # One thread each (LP_NUM_THREADS=1), Gz's one thread against llvmpipe's calling thread
         # alone (LP_NUM_THREADS=0), then all threads on both sides.
-        for threads in "1" "1 --llvmpipe-threads 0" "0"; do
+        # On a CPU with AVX-512, one thread each at the avx2 level too (both levels reported).
+        settings=("1" "1 --llvmpipe-threads 0" "0")
+        if grep -qw avx512f /proc/cpuinfo; then settings+=("1 --isa avx2"); fi
+        for threads in "${settings[@]}"; do
             # shellcheck disable=SC2086 # a setting is one word or three
             "$build/bin/gz_llvmpipe" "$build/bench/scenes/$scene.scene" --repeat 10 \
                 --threads $threads | grep '^{"peer"' >>"$out/frames.jsonl"

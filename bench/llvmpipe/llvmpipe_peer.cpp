@@ -43,7 +43,9 @@ using gz::script::Op;
 using Clock = std::chrono::steady_clock;
 
 constexpr const char* kUsage =
-    "usage: gz_llvmpipe SCRIPT [--repeat N] [--threads N] [--llvmpipe-threads N] [--out-dir DIR]\n"
+    "usage: gz_llvmpipe SCRIPT [--repeat N] [--threads N] [--llvmpipe-threads N] [--isa ISA]\n"
+    "                   [--out-dir DIR]\n"
+    "  --isa ISA     Gz's kernels: auto (default), avx512, avx2, avx2x16 or baseline\n"
     "  --repeat N    render each saved frame N more times, for timing (default 0)\n"
     "  --threads N   threads for Gz and llvmpipe (LP_NUM_THREADS); 0 = all cores (default)\n"
     "  --llvmpipe-threads N\n"
@@ -61,6 +63,7 @@ struct Cli {
     int repeat = 0;
     int threads = 0;
     int llvmpipeThreads = -1; // LP_NUM_THREADS when >= 0, else from `threads`
+    gz::Isa isa = gz::Isa::Auto;
     std::string outDir;
 };
 
@@ -98,6 +101,13 @@ Cli parseArgs(int argc, char** argv) {
             cli.llvmpipeThreads = parseInt(arg, value, 0, 1024);
         else if (arg == "--out-dir")
             cli.outDir = value;
+        else if (arg == "--isa") {
+            bool known = false;
+            for (gz::Isa isa : {gz::Isa::Auto, gz::Isa::Avx512, gz::Isa::Avx2, gz::Isa::Baseline,
+                                gz::Isa::Avx2x16})
+                if (value == gz::isaName(isa)) cli.isa = isa, known = true;
+            if (!known) throw UsageError("--isa expects auto, avx512, avx2, avx2x16 or baseline");
+        }
         else
             throw UsageError("unknown option '" + arg + "'");
     }
@@ -138,6 +148,7 @@ struct GzRun {
 GzRun renderWithGz(const gz::script::Script& script, const Cli& cli, MeshCache& meshes) {
     gz::Options options;
     options.threads = cli.threads;
+    options.isa = cli.isa;
     gz::Gz gz(options);
     GzRun run;
     run.threads = gz.threads();
@@ -868,11 +879,12 @@ int run(const Cli& cli) {
         char fields[512];
         std::snprintf(fields, sizeof fields,
                       ",\"width\":%d,\"height\":%d,\"triangles\":%llu,\"repeat\":%d,"
-                      "\"gz_threads\":%d,\"llvmpipe_threads\":%d,\"gz_ms_best\":%.4f,"
+                      "\"gz_threads\":%d,\"gz_isa\":\"%s\",\"llvmpipe_threads\":%d,"
+                      "\"gz_ms_best\":%.4f,"
                       "\"gz_ms_median\":%.4f,\"llvmpipe_ms_best\":%.4f,\"llvmpipe_ms_median\":%.4f,"
                       "\"llvmpipe_cores_busy\":%.3f,\"speedup\":%.4f,\"psnr_db\":%s}",
                       l.width, l.height, (unsigned long long)g.report.triangles, cli.repeat,
-                      gzRun.threads, lpThreads, g.report.msBest, g.report.msMedian, l.msBest,
+                      gzRun.threads, gzRun.isa.c_str(), lpThreads, g.report.msBest, g.report.msMedian, l.msBest,
                       l.msMedian, l.coresBusy, speedup, psnrJson);
         json.push_back("{\"peer\":\"llvmpipe\",\"image\":" + gz::jsonString(names[i]) + fields);
 
