@@ -737,8 +737,11 @@ TEST(SetupKernel, LanesGiveTheScalarRecords) {
             if (std::memcmp(&a[i], &b[i], planes) != 0 || a[i].state != b[i].state ||
                 a[i].varyingCount != b[i].varyingCount)
                 return false;
-        return std::memcmp(a.varyings.data(), b.varyings.data(),
-                           a.varyings.size() * sizeof(float)) == 0;
+        // Bitwise, as memcmp would be, but without memcmp's null pointer when no varyings.
+        return std::equal(a.varyings.begin(), a.varyings.end(), b.varyings.begin(),
+                          [](float x, float y) {
+                              return std::bit_cast<uint32_t>(x) == std::bit_cast<uint32_t>(y);
+                          });
     };
     const Kernels* lanes = simd::cpuHasAvx2Fma() ? &avx2::wideKernels() : nullptr;
     if (lanes) {
