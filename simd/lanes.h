@@ -12,6 +12,9 @@
 //   Twice<Wide> (AVX2 build) 16 lanes from two 8-lane halves: the 16-lane algorithm on AVX2;
 //   Scalar  1 lane: float, int32_t, bool. In the AVX-512 build its reciprocal estimates are
 //           the 14-bit ones of AVX-512, as Wide16's.
+//   WideD (AVX2 build), WideD8 (AVX-512 build), ScalarD  double lanes (4, 8 and 1) for triangle
+//           setup, with the same names and semantics (at the end of this file);
+//   Int64x4 four int64 lanes for the raster's edges.
 // Both expose the same names with the same semantics, operation for operation, so a kernel
 // template instantiated with either computes bit-identical results per lane. In particular
 // madd(a, b, c) (and nmadd, msub) is one fused multiply-add at both widths when GZ_ISA_FMA, and
@@ -27,6 +30,7 @@
 
 #include <climits>
 #include <cmath>
+#include <cstddef>
 #include <cstdint>
 
 #include <immintrin.h>
@@ -500,6 +504,181 @@ struct Int64x4 {
         for (int i = 0; i < 4; ++i) p[i] = v[i];
     }
 #endif
+};
+
+// Double lanes, for triangle setup (pipeline/setup.inl): WideD, four doubles of AVX2 (the AVX2
+// build), WideD8, eight of AVX-512F (the AVX-512 build), and ScalarD, one double (every build).
+// The same names with the same semantics, operation for operation, so setup computes the same
+// bits per lane at every width:
+// - F: IEEE double arithmetic with + - * / and unary -, each operation rounded once (the build
+//   never contracts), a double converting to F as a broadcast; min/max the SSE rule (the second
+//   operand when unordered); abs.
+// - M: masks from the comparisons, ordered (false where a lane is NaN) but for != (true there);
+//   & | &= between masks, mnot, select(m, a, b) (a where m), bits(m) (lane j at bit j).
+// - floor, exact; rint, the nearest integer with ties to even (llrint in the default rounding
+//   mode), for |v| < 2^51: v + 1.5 * 2^52 rounds v to an integer, and taking 1.5 * 2^52 away
+//   again is exact (and gives +0, never -0); finite(v): |v| < inf (false for NaN).
+// - gather(plane, index): lane j is plane[index[j]], a float or a double, as a double.
+// - storeInt32 (lanes holding integers below 2^31, exactly), storeFloat (rounded to nearest),
+//   store: `size` values at p.
+// The AVX-512 build has WideD8 rather than WideD: built with -mavx512f, setup in four lanes
+// measured 18% slower than in eight.
+#if GZ_ISA_FMA && !GZ_ISA_AVX512
+struct WideD {
+    static constexpr int size = 4;
+    struct M {
+        __m256d v;
+        friend M operator&(M a, M b) { return {_mm256_and_pd(a.v, b.v)}; }
+        friend M operator|(M a, M b) { return {_mm256_or_pd(a.v, b.v)}; }
+        M& operator&=(M b) { return *this = *this & b; }
+    };
+    struct F {
+        __m256d v;
+        F() = default;
+        F(double x) : v(_mm256_set1_pd(x)) {} // NOLINT: a broadcast, as the scalar double
+        explicit F(__m256d x) : v(x) {}
+        friend F operator+(F a, F b) { return F(_mm256_add_pd(a.v, b.v)); }
+        friend F operator-(F a, F b) { return F(_mm256_sub_pd(a.v, b.v)); }
+        friend F operator*(F a, F b) { return F(_mm256_mul_pd(a.v, b.v)); }
+        friend F operator/(F a, F b) { return F(_mm256_div_pd(a.v, b.v)); }
+        friend F operator-(F a) { return F(_mm256_xor_pd(a.v, _mm256_set1_pd(-0.0))); }
+        friend M operator<(F a, F b) { return {_mm256_cmp_pd(a.v, b.v, _CMP_LT_OQ)}; }
+        friend M operator<=(F a, F b) { return {_mm256_cmp_pd(a.v, b.v, _CMP_LE_OQ)}; }
+        friend M operator>(F a, F b) { return {_mm256_cmp_pd(a.v, b.v, _CMP_GT_OQ)}; }
+        friend M operator>=(F a, F b) { return {_mm256_cmp_pd(a.v, b.v, _CMP_GE_OQ)}; }
+        friend M operator==(F a, F b) { return {_mm256_cmp_pd(a.v, b.v, _CMP_EQ_OQ)}; }
+        friend M operator!=(F a, F b) { return {_mm256_cmp_pd(a.v, b.v, _CMP_NEQ_UQ)}; }
+    };
+
+    static F min(F a, F b) { return F(_mm256_min_pd(a.v, b.v)); }
+    static F max(F a, F b) { return F(_mm256_max_pd(a.v, b.v)); }
+    static F abs(F a) { return F(_mm256_andnot_pd(_mm256_set1_pd(-0.0), a.v)); }
+    static F select(M m, F a, F b) { return F(_mm256_blendv_pd(b.v, a.v, m.v)); }
+    static M mnot(M m) { return {_mm256_xor_pd(m.v, _mm256_castsi256_pd(_mm256_set1_epi64x(-1)))}; }
+    static unsigned bits(M m) { return unsigned(_mm256_movemask_pd(m.v)); }
+
+    static F floor(F v) { return F(_mm256_floor_pd(v.v)); }
+    static F rint(F v) {
+        const F magic(6755399441055744.0); // 1.5 * 2^52
+        return (v + magic) - magic;
+    }
+    static M finite(F v) { return abs(v) < F(__builtin_inf()); }
+
+    // Inserted lane by lane (four scalar stores read back as one vector would stall on store
+    // forwarding).
+    static F gather(const float* plane, const size_t (&i)[size]) {
+        return F(_mm256_cvtps_pd(_mm_setr_ps(plane[i[0]], plane[i[1]], plane[i[2]], plane[i[3]])));
+    }
+    static F gather(const double* plane, const size_t (&i)[size]) {
+        return F(_mm256_setr_pd(plane[i[0]], plane[i[1]], plane[i[2]], plane[i[3]]));
+    }
+    static void storeInt32(int32_t* p, F v) {
+        _mm_storeu_si128(reinterpret_cast<__m128i*>(p), _mm256_cvtpd_epi32(v.v));
+    }
+    static void storeFloat(float* p, F v) { _mm_storeu_ps(p, _mm256_cvtpd_ps(v.v)); }
+    static void store(double* p, F v) { _mm256_storeu_pd(p, v.v); }
+};
+#endif
+
+#if GZ_ISA_AVX512
+struct WideD8 {
+    static constexpr int size = 8;
+    struct M {
+        __mmask8 v;
+        friend M operator&(M a, M b) { return {__mmask8(a.v & b.v)}; }
+        friend M operator|(M a, M b) { return {__mmask8(a.v | b.v)}; }
+        M& operator&=(M b) { return *this = *this & b; }
+    };
+    struct F {
+        __m512d v;
+        F() = default;
+        F(double x) : v(_mm512_set1_pd(x)) {} // NOLINT: a broadcast, as the scalar double
+        explicit F(__m512d x) : v(x) {}
+        friend F operator+(F a, F b) { return F(_mm512_add_pd(a.v, b.v)); }
+        friend F operator-(F a, F b) { return F(_mm512_sub_pd(a.v, b.v)); }
+        friend F operator*(F a, F b) { return F(_mm512_mul_pd(a.v, b.v)); }
+        friend F operator/(F a, F b) { return F(_mm512_div_pd(a.v, b.v)); }
+        friend F operator-(F a) { return F(bitwise(_mm512_xor_si512, a.v, -0.0)); }
+        friend M operator<(F a, F b) { return {_mm512_cmp_pd_mask(a.v, b.v, _CMP_LT_OQ)}; }
+        friend M operator<=(F a, F b) { return {_mm512_cmp_pd_mask(a.v, b.v, _CMP_LE_OQ)}; }
+        friend M operator>(F a, F b) { return {_mm512_cmp_pd_mask(a.v, b.v, _CMP_GT_OQ)}; }
+        friend M operator>=(F a, F b) { return {_mm512_cmp_pd_mask(a.v, b.v, _CMP_GE_OQ)}; }
+        friend M operator==(F a, F b) { return {_mm512_cmp_pd_mask(a.v, b.v, _CMP_EQ_OQ)}; }
+        friend M operator!=(F a, F b) { return {_mm512_cmp_pd_mask(a.v, b.v, _CMP_NEQ_UQ)}; }
+    };
+    // A bitwise operation of AVX-512F (which has them on integers only) of v with a broadcast
+    // constant c; op(c, v) for andnot.
+    template <class Op> static __m512d bitwise(Op op, __m512d v, double c) {
+        return _mm512_castsi512_pd(
+            op(_mm512_castpd_si512(_mm512_set1_pd(c)), _mm512_castpd_si512(v)));
+    }
+
+    static F min(F a, F b) { return F(_mm512_min_pd(a.v, b.v)); }
+    static F max(F a, F b) { return F(_mm512_max_pd(a.v, b.v)); }
+    static F abs(F a) { return F(bitwise(_mm512_andnot_si512, a.v, -0.0)); }
+    static F select(M m, F a, F b) { return F(_mm512_mask_blend_pd(m.v, b.v, a.v)); }
+    static M mnot(M m) { return {__mmask8(~m.v)}; }
+    static unsigned bits(M m) { return unsigned(m.v); }
+
+    static F floor(F v) {
+        return F(_mm512_roundscale_pd(v.v, _MM_FROUND_TO_NEG_INF | _MM_FROUND_NO_EXC));
+    }
+    static F rint(F v) {
+        const F magic(6755399441055744.0); // 1.5 * 2^52
+        return (v + magic) - magic;
+    }
+    static M finite(F v) { return abs(v) < F(__builtin_inf()); }
+
+    static F gather(const float* plane, const size_t (&i)[size]) {
+        return F(
+            _mm512_cvtps_pd(_mm256_setr_ps(plane[i[0]], plane[i[1]], plane[i[2]], plane[i[3]],
+                                           plane[i[4]], plane[i[5]], plane[i[6]], plane[i[7]])));
+    }
+    static F gather(const double* plane, const size_t (&i)[size]) {
+        return F(_mm512_setr_pd(plane[i[0]], plane[i[1]], plane[i[2]], plane[i[3]], plane[i[4]],
+                                plane[i[5]], plane[i[6]], plane[i[7]]));
+    }
+    static void storeInt32(int32_t* p, F v) {
+        _mm256_storeu_si256(reinterpret_cast<__m256i*>(p), _mm512_cvtpd_epi32(v.v));
+    }
+    static void storeFloat(float* p, F v) { _mm256_storeu_ps(p, _mm512_cvtpd_ps(v.v)); }
+    static void store(double* p, F v) { _mm512_storeu_pd(p, v.v); }
+};
+#endif
+
+struct ScalarD {
+    using F = double;
+    using M = bool;
+    static constexpr int size = 1;
+
+    static F min(F a, F b) { return a < b ? a : b; } // minsd: b when unordered
+    static F max(F a, F b) { return a > b ? a : b; } // maxsd: b when unordered
+    static F abs(F a) { return __builtin_fabs(a); }
+    static F select(M m, F a, F b) { return m ? a : b; }
+    static M mnot(M m) { return !m; }
+    static unsigned bits(M m) { return m ? 1u : 0u; }
+
+#if GZ_ISA_FMA
+    static F floor(F v) { return __builtin_floor(v); } // one roundsd (SSE4.1)
+#else
+    // SSE2 has no floor instruction: the nearest integer, less one where it lies above v (exact
+    // below 2^51, as rint), and v itself where it is an integer (so that -0 stays -0).
+    static F floor(F v) {
+        const F r = rint(v);
+        return r > v ? r - 1.0 : r == v ? v : r;
+    }
+#endif
+    static F rint(F v) {
+        const F magic = 6755399441055744.0; // 1.5 * 2^52
+        return (v + magic) - magic;
+    }
+    static M finite(F v) { return abs(v) < __builtin_inf(); }
+
+    static F gather(const float* plane, const size_t (&i)[size]) { return F(plane[i[0]]); }
+    static F gather(const double* plane, const size_t (&i)[size]) { return plane[i[0]]; }
+    static void storeInt32(int32_t* p, F v) { *p = int32_t(v); }
+    static void storeFloat(float* p, F v) { *p = float(v); }
+    static void store(double* p, F v) { *p = v; }
 };
 
 } // namespace gz::GZ_ISA

@@ -22,6 +22,7 @@ add_executable(gz_test
     reference_test.cpp
     render_test.cpp
     script_test.cpp
+    setup_oracle.cpp
     transform_test.cpp
     tris_test.cpp)
 target_include_directories(gz_test PRIVATE ${PROJECT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/engine/src)

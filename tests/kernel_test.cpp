@@ -7,6 +7,7 @@
 #include "pipeline/soa.h"
 #include "pipeline/uninitialized.h"
 #include "reference/reference.h"
+#include "setup_oracle.h"
 #include "simd/cpu.h"
 
 #include <gtest/gtest.h>
@@ -18,6 +19,7 @@
 #include <cstring>
 #include <limits>
 #include <random>
+#include <string>
 #include <utility>
 #include <vector>
 
@@ -682,13 +684,15 @@ TEST(RasterKernel, EveryLaneMaskWritesExactlyItsLanes) {
         }
 }
 
-// Setup in lanes (setup.inl, where an ISA has it) against setup.cpp's scalar code: the same
-// records, bit for bit, and the same order, over triangles of every kind the fast path sorts
-// out: inside, clipped by the near and far planes and the guard band, wholly outside, w <= 0,
-// w = inf, subnormal w, zero area, both windings, sub-pixel and frame-sized, snapped coordinates
-// on rounding ties, NaN corners; indexed and not, at every offset and group remainder, for
-// frames of several sizes.
-TEST(SetupKernel, LanesGiveTheScalarRecords) {
+// Setup (setup.inl, one source over double lanes: four or eight triangles at a time in the wide
+// tables, one in the scalar twins and the baseline) against the int64 scalar code that preceded
+// it (setup_oracle.cpp): the same records, bit for bit, and the same order, at every table, over
+// triangles of every kind setup sorts out: inside, clipped by the near and far planes and the
+// guard band (their polygons set up by the kernels too), wholly outside, w <= 0, w = inf,
+// subnormal w, zero area, both windings, sub-pixel and frame-sized, snapped coordinates on
+// rounding ties, NaN corners; indexed and not, at every offset and group remainder, for frames of
+// several sizes.
+TEST(SetupKernel, EveryTableGivesTheOracleRecords) {
     std::mt19937 rng(11);
     std::uniform_real_distribution<float> u(-1.f, 1.f), c(0.f, 1.f);
     std::uniform_int_distribution<int> kind(0, 11), tie(-(1 << 19), 1 << 19);
@@ -743,91 +747,158 @@ TEST(SetupKernel, LanesGiveTheScalarRecords) {
                               return std::bit_cast<uint32_t>(x) == std::bit_cast<uint32_t>(y);
                           });
     };
-    const Kernels* lanes = simd::cpuHasAvx2Fma() ? &avx2::wideKernels() : nullptr;
-    if (lanes) {
-        ASSERT_NE(lanes->setup, nullptr) << "the AVX2 kernels set up in lanes";
+    std::vector<std::pair<std::string, const Kernels*>> tables;
+    for (const IsaKernels& isa : isaLevels()) {
+        tables.emplace_back(std::string(isa.name) + " wide", isa.wide);
+        tables.emplace_back(std::string(isa.name) + " scalar", isa.scalar);
     }
-    // The tables that set up in lanes; the others run setup.cpp's scalar code, which would only
-    // be compared with itself.
-    std::vector<std::pair<const char*, const Kernels*>> withLanes;
-    for (const IsaKernels& isa : isaLevels())
-        for (const Kernels* k : {isa.wide, isa.scalar})
-            if (k->setup) withLanes.emplace_back(isa.name, k);
-    if (!lanes) GTEST_SKIP() << "no kernels set up in lanes on this CPU (AVX2 only)";
-    ASSERT_FALSE(withLanes.empty());
+    // The triangles whose corners are all inside the clip volume, which the kernels set up
+    // without the clipper.
+    std::vector<uint32_t> inside;
+    for (size_t t = 0; t < triangles; ++t) {
+        bool in = true;
+        for (int v = 0; v < 3; ++v) {
+            const size_t at = 3 * t + size_t(v);
+            const float x = planes[kOutCx][at], y = planes[kOutCy][at];
+            const float z = planes[kOutCz][at], w = planes[kOutCw][at];
+            in = in && w > 0.f && std::abs(x) <= w && std::abs(y) <= w && std::abs(z) <= w &&
+                 std::isfinite(w);
+        }
+        if (in)
+            for (int v = 0; v < 3; ++v) inside.push_back(uint32_t(3 * t + size_t(v)));
+    }
+    const size_t insideCount = inside.size() / 3;
+    ASSERT_GT(insideCount, triangles / 10);
     for (const SetupTarget& target :
          {SetupTarget{1920, 1080, 5, kVaryings}, SetupTarget{2048, 1024, 5, kVaryings},
           SetupTarget{61, 58, 5, kVaryings}, SetupTarget{8192, 8192, 5, kVaryings},
-          SetupTarget{1920, 1080, 5, kNx}, SetupTarget{1920, 1080, 5, kEx}})
-        for (const auto& [isaName, k] : withLanes)
-            for (const uint32_t* idx : {static_cast<const uint32_t*>(nullptr),
-                                        static_cast<const uint32_t*>(indices.data())})
-                for (const auto& [first, count] :
-                     {std::pair<size_t, size_t>{0, triangles}, {1, 5}, {3, 2}, {5, 7}, {17, 1}}) {
-                    TriList want, got;
-                    want.clear(target.varyings), got.clear(target.varyings);
-                    setupTriangles(ptrs, idx, first, count, target, want);
-                    setupTriangles(*k, ptrs, idx, first, count, target, got);
-                    EXPECT_TRUE(same(want, got)) << isaName << " " << target.width << "x"
-                                                 << target.height << " indexed=" << (idx != nullptr)
-                                                 << " first=" << first << " count=" << count;
-                    if (count == triangles && target.width == 1920) {
-                        EXPECT_GT(want.size(), triangles / 2); // most are set up ...
-                        EXPECT_LT(want.size(), triangles);     // ... some are not
-                    }
+          SetupTarget{1920, 1080, 5, kNx}, SetupTarget{1920, 1080, 5, kEx}}) {
+        for (const uint32_t* idx :
+             {static_cast<const uint32_t*>(nullptr), static_cast<const uint32_t*>(indices.data())})
+            for (const auto& [first, count] :
+                 {std::pair<size_t, size_t>{0, triangles}, {1, 5}, {3, 2}, {5, 7}, {17, 1}}) {
+                TriList want;
+                want.clear(target.varyings);
+                oracle::setupTriangles(ptrs, idx, first, count, target, want);
+                if (count == triangles && target.width == 1920) {
+                    EXPECT_GT(want.size(), triangles / 2); // most are set up ...
+                    EXPECT_LT(want.size(), triangles);     // ... some are not
                 }
-    // The lanes really set up the triangles that need no clipping: the kernel alone, on the
-    // triangles the scalar code keeps without clipping, writes all of them.
-    if (lanes) {
-        std::vector<uint32_t> inside;
-        for (size_t t = 0; t < triangles; ++t) {
-            bool in = true;
-            for (int v = 0; v < 3; ++v) {
-                const size_t at = 3 * t + size_t(v);
-                const float x = planes[kOutCx][at], y = planes[kOutCy][at];
-                const float z = planes[kOutCz][at], w = planes[kOutCw][at];
-                in = in && w > 0.f && std::abs(x) <= w && std::abs(y) <= w && std::abs(z) <= w &&
-                     std::isfinite(w);
+                for (const auto& [name, k] : tables) {
+                    TriList got;
+                    got.clear(target.varyings);
+                    setupTriangles(*k, ptrs, idx, first, count, target, got);
+                    EXPECT_TRUE(same(want, got))
+                        << name << " " << target.width << "x" << target.height
+                        << " varyings=" << target.varyings << " indexed=" << (idx != nullptr)
+                        << " first=" << first << " count=" << count;
+                }
+                TriList got; // the overload without kernels (the baseline's scalar twin)
+                got.clear(target.varyings);
+                setupTriangles(ptrs, idx, first, count, target, got);
+                EXPECT_TRUE(same(want, got))
+                    << "no kernels " << target.width << "x" << target.height
+                    << " indexed=" << (idx != nullptr) << " first=" << first << " count=" << count;
             }
-            if (in)
-                for (int v = 0; v < 3; ++v) inside.push_back(uint32_t(3 * t + size_t(v)));
+        // The clipped triangles do give records (their polygons through the kernels): the
+        // records of all triangles but those of the ones inside, in order, are theirs.
+        TriList all, in;
+        all.clear(target.varyings), in.clear(target.varyings);
+        oracle::setupTriangles(ptrs, nullptr, 0, triangles, target, all);
+        oracle::setupTriangles(ptrs, inside.data(), 0, insideCount, target, in);
+        EXPECT_GT(all.size(), in.size() + triangles / 50) << target.width << "x" << target.height;
+        // Each kernel alone, on the triangles inside, does all of them and gives the oracle's
+        // records.
+        for (const auto& [name, k] : tables) {
+            TriList got;
+            got.clear(target.varyings);
+            got.records.resize(insideCount);
+            got.varyings.resize(insideCount * 3 * size_t(target.varyings));
+            SetupJob job{{ptrs[kOutCx], ptrs[kOutCy], ptrs[kOutCz], ptrs[kOutCw]},
+                         {},
+                         inside.data(),
+                         0,
+                         insideCount,
+                         target.width,
+                         target.height,
+                         1.0 + 2.0 * limits::kGuardBandPixels / target.width,
+                         1.0 + 2.0 * limits::kGuardBandPixels / target.height,
+                         target.state,
+                         target.varyings,
+                         got.records.data(),
+                         got.varyings.data(),
+                         nullptr};
+            for (int q = 0; q < kVaryings; ++q) job.varyings[q] = ptrs[kOutVaryings + q];
+            const SetupDone done = k->setup(job);
+            EXPECT_EQ(done.triangles, insideCount) << name << ": triangles inside left over";
+            ASSERT_EQ(done.records, in.size()) << name;
+            got.records.resize(done.records);
+            got.varyings.resize(done.records * 3 * size_t(target.varyings));
+            EXPECT_TRUE(same(in, got)) << name << " " << target.width << "x" << target.height;
         }
-        const size_t count = inside.size() / 3;
-        ASSERT_GT(count, triangles / 10);
-        TriList want;
-        setupTriangles(ptrs, inside.data(), 0, count, {1920, 1080, 5, kVaryings}, want);
-        TriList got;
-        got.records.resize(count);
-        got.varyings.resize(count * 3 * kVaryings);
-        SetupJob job{{ptrs[kOutCx], ptrs[kOutCy], ptrs[kOutCz], ptrs[kOutCw]},
-                     {},
-                     inside.data(),
-                     0,
-                     count,
-                     1920,
-                     1080,
-                     1.0 + 2.0 * limits::kGuardBandPixels / 1920,
-                     1.0 + 2.0 * limits::kGuardBandPixels / 1080,
-                     5,
-                     kVaryings,
-                     got.records.data(),
-                     got.varyings.data()};
-        for (int q = 0; q < kVaryings; ++q) job.varyings[q] = ptrs[kOutVaryings + q];
-        const SetupDone done = lanes->setup(job);
-        EXPECT_EQ(done.triangles, count) << "the kernel left triangles inside the frustum";
-        ASSERT_EQ(done.records, want.size());
-        got.records.resize(done.records);
-        got.varyings.resize(done.records * 3 * kVaryings);
-        EXPECT_TRUE(same(want, got));
     }
 }
 
-// A record's varyings are v0 and the differences v1 - v0, v2 - v0 (kernels.h TriSetup). For a
-// triangle that needs no clipping setup.cpp takes them in float, from the vertex stage's floats,
-// and says that gives the bits the double difference rounded to float would: exact when the
-// exponents are at most 28 apart, the larger operand either way beyond. Here on the records
-// setup writes (the scalar code and the lanes), for varyings of every finite exponent,
-// subnormals included, with gaps of 0 to 40 between corners, both windings.
+// A clipped polygon's triangle whose corners project outside the doubles' range (1/w = inf for a
+// subnormal w, an infinite x, a NaN x, a depth -z/w that overflows) gives no record, at every
+// table; the polygon's other triangle gives the record the oracle gives for it.
+TEST(SetupKernel, PolygonTrianglesProjectingBeyondDoublesAreDropped) {
+    const double good[3][4] = {{-0.5, -0.5, 0.1, 1}, {0.5, -0.5, 0.1, 1}, {0.5, 0.5, 0.1, 1}};
+    const double nan = std::numeric_limits<double>::quiet_NaN(), inf = INFINITY;
+    const double bad[][4] = {
+        {0, 0, 0, 1e-310}, {inf, 0.5, 0.1, 1}, {nan, 0.5, 0.1, 1}, {-0.5, 0.5, 1e300, 1e-10}};
+    // The oracle's record of the good triangle, from the vertex stage (the values are floats).
+    std::vector<std::vector<float>> planes(kVertexOut, std::vector<float>(3));
+    for (int v = 0; v < 3; ++v) {
+        for (int c = 0; c < 4; ++c) planes[kOutCx + c][size_t(v)] = float(good[v][c]);
+        for (int q = 0; q < kVaryings; ++q)
+            planes[kOutVaryings + q][size_t(v)] = 0.25f * float(q + v);
+    }
+    const float* ptrs[kVertexOut];
+    for (int p = 0; p < kVertexOut; ++p) ptrs[p] = planes[p].data();
+    const SetupTarget target{64, 64, 3, kVaryings};
+    TriList want;
+    want.clear(kVaryings);
+    oracle::setupTriangles(ptrs, nullptr, 0, 1, target, want);
+    ASSERT_EQ(want.size(), 1u);
+    for (const IsaKernels& isa : isaLevels())
+        for (const Kernels* k : {isa.wide, isa.scalar})
+            for (const auto& d : bad) {
+                // The fan (good 0, 1, 2), (good 0, 2, bad).
+                SetupPolygon polygon{};
+                for (int c = 0; c < 4; ++c) {
+                    for (int v = 0; v < 3; ++v) polygon.clip[c][v] = good[v][c];
+                    polygon.clip[c][3] = d[c];
+                }
+                for (int q = 0; q < kVaryings; ++q)
+                    for (int v = 0; v < 4; ++v) polygon.varyings[q][v] = 0.25 * (q + v);
+                std::vector<TriSetup> out(2);
+                std::vector<float> vary(2 * 3 * kVaryings);
+                SetupJob job{};
+                job.count = 2;
+                job.width = target.width, job.height = target.height;
+                job.state = target.state, job.varyingCount = kVaryings;
+                job.out = out.data(), job.varyingsOut = vary.data();
+                job.polygon = &polygon;
+                const SetupDone done = k->setup(job);
+                EXPECT_EQ(done.triangles, 2u) << isa.name;
+                ASSERT_EQ(done.records, 1u) << isa.name << " bad corner " << d[0] << " " << d[1]
+                                            << " " << d[2] << " " << d[3];
+                constexpr size_t planesEnd = offsetof(TriSetup, varyings);
+                EXPECT_EQ(std::memcmp(&out[0], &want[0], planesEnd), 0) << isa.name;
+                EXPECT_EQ(
+                    std::memcmp(vary.data(), want.varyings.data(), 3 * kVaryings * sizeof(float)),
+                    0)
+                    << isa.name;
+            }
+}
+
+// A record's varyings are v0 and the differences v1 - v0, v2 - v0 (setup.h TriSetup). For a
+// triangle that needs no clipping setup.inl takes them in float, from the vertex stage's floats,
+// and says that gives the bits the double difference rounded to float would (as the clipper's
+// doubles give): exact when the exponents are at most 28 apart, the larger operand either way
+// beyond. Here on the records every table's setup writes, indexed and not, for varyings of every
+// finite exponent, subnormals included, with gaps of 0 to 40 between corners, both windings.
 TEST(SetupKernel, VaryingDifferencesAreTheRoundedDoubleDifferences) {
     std::mt19937 rng(7);
     std::uniform_int_distribution<uint32_t> mantissa(0, (1u << 23) - 1);
@@ -855,48 +926,51 @@ TEST(SetupKernel, VaryingDifferencesAreTheRoundedDoubleDifferences) {
         }
     const float* ptrs[kVertexOut];
     for (int p = 0; p < kVertexOut; ++p) ptrs[p] = planes[p].data();
+    std::vector<uint32_t> identity(n); // the same triangles through the indexed path
+    for (size_t i = 0; i < n; ++i) identity[i] = uint32_t(i);
     const auto bits = [](float f) { return std::bit_cast<uint32_t>(f); };
     const auto rounded = [](float a, float b) { return float(double(a) - double(b)); };
-    std::vector<const Kernels*> setups = {nullptr}; // null: setup.cpp's scalar code
-    for (const IsaKernels& isa : isaLevels())
-        if (isa.wide->setup) setups.push_back(isa.wide);
-    for (const Kernels* k : setups) {
-        TriList tris;
-        if (k)
-            setupTriangles(*k, ptrs, nullptr, 0, triangles, {64, 64, 0, kVaryings}, tris);
-        else
-            setupTriangles(ptrs, nullptr, 0, triangles, {64, 64, 0, kVaryings}, tris);
-        tris.link();
-        ASSERT_EQ(tris.size(), triangles);
-        constexpr int n = kVaryings;
-        size_t swapped = 0, subnormal = 0;
-        for (size_t t = 0; t < triangles; ++t) {
-            const auto vary = [&](int q, int c) {
-                return planes[kOutVaryings + q][3 * t + size_t(c)];
-            };
-            // The record's vertex 1 is the triangle's 1 or (wound the other way) its 2.
-            bool inOrder = true;
-            for (int q = 0; q < kVaryings; ++q)
-                inOrder = inOrder &&
-                          bits(tris[t].varyings[n + q]) == bits(rounded(vary(q, 1), vary(q, 0)));
-            const int one = inOrder ? 1 : 2;
-            swapped += one == 2;
-            for (int q = 0; q < kVaryings; ++q) {
-                const float d1 = rounded(vary(q, one), vary(q, 0));
-                const float d2 = rounded(vary(q, 3 - one), vary(q, 0));
-                subnormal += std::fpclassify(d1) == FP_SUBNORMAL;
-                ASSERT_EQ(bits(tris[t].varyings[q]), bits(vary(q, 0))) << t << " " << q;
-                ASSERT_EQ(bits(tris[t].varyings[n + q]), bits(d1))
-                    << "triangle " << t << " varying " << q << ": " << vary(q, one) << " - "
-                    << vary(q, 0) << (k ? " (lanes)" : " (scalar)");
-                ASSERT_EQ(bits(tris[t].varyings[2 * n + q]), bits(d2))
-                    << "triangle " << t << " varying " << q << ": " << vary(q, 3 - one) << " - "
-                    << vary(q, 0) << (k ? " (lanes)" : " (scalar)");
-            }
-        }
-        EXPECT_EQ(swapped, triangles / 2) << "half the triangles are wound the other way";
-        EXPECT_GT(subnormal, 0u) << "some differences are subnormal";
+    std::vector<std::pair<std::string, const Kernels*>> setups;
+    for (const IsaKernels& isa : isaLevels()) {
+        setups.emplace_back(std::string(isa.name) + " wide", isa.wide);
+        setups.emplace_back(std::string(isa.name) + " scalar", isa.scalar);
     }
+    for (const bool indexed : {false, true})
+        for (const auto& [name, k] : setups) {
+            TriList tris;
+            setupTriangles(*k, ptrs, indexed ? identity.data() : nullptr, 0, triangles,
+                           {64, 64, 0, kVaryings}, tris);
+            tris.link();
+            ASSERT_EQ(tris.size(), triangles);
+            constexpr int n = kVaryings;
+            size_t swapped = 0, subnormal = 0;
+            for (size_t t = 0; t < triangles; ++t) {
+                const auto vary = [&](int q, int c) {
+                    return planes[kOutVaryings + q][3 * t + size_t(c)];
+                };
+                // The record's vertex 1 is the triangle's 1 or (wound the other way) its 2.
+                bool inOrder = true;
+                for (int q = 0; q < kVaryings; ++q)
+                    inOrder = inOrder && bits(tris[t].varyings[n + q]) ==
+                                             bits(rounded(vary(q, 1), vary(q, 0)));
+                const int one = inOrder ? 1 : 2;
+                swapped += one == 2;
+                for (int q = 0; q < kVaryings; ++q) {
+                    const float d1 = rounded(vary(q, one), vary(q, 0));
+                    const float d2 = rounded(vary(q, 3 - one), vary(q, 0));
+                    subnormal += std::fpclassify(d1) == FP_SUBNORMAL;
+                    ASSERT_EQ(bits(tris[t].varyings[q]), bits(vary(q, 0))) << t << " " << q;
+                    ASSERT_EQ(bits(tris[t].varyings[n + q]), bits(d1))
+                        << "triangle " << t << " varying " << q << ": " << vary(q, one) << " - "
+                        << vary(q, 0) << " (" << name << ", indexed=" << indexed << ")";
+                    ASSERT_EQ(bits(tris[t].varyings[2 * n + q]), bits(d2))
+                        << "triangle " << t << " varying " << q << ": " << vary(q, 3 - one) << " - "
+                        << vary(q, 0) << " (" << name << ", indexed=" << indexed << ")";
+                }
+            }
+            EXPECT_EQ(swapped, triangles / 2) << "half the triangles are wound the other way";
+            EXPECT_GT(subnormal, 0u) << "some differences are subnormal";
+        }
 }
 
 } // namespace

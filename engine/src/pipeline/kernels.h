@@ -23,7 +23,7 @@ struct Kernels {
     void (*vertexStage)(const VertexJob&);
     FragmentCounts (*renderTile)(const TileJob&);
     void (*shade)(const ShadeJob&);
-    SetupDone (*setup)(const SetupJob&); // null: setup.cpp's scalar code does every triangle
+    SetupDone (*setup)(const SetupJob&); // setup.inl in the table's double lanes
     void (*resolve)(const ResolveJob&);
 };
 

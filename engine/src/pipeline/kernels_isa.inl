@@ -22,14 +22,12 @@ namespace gz::GZ_ISA {
 
 #include "pipeline/resolve.inl"
 
-#if GZ_ISA_FMA
 #include "pipeline/setup.inl"
-#endif
 
-// One level's kernels at the lane type L, with setup's fast path where it has one.
-template <class L, SetupDone (*Setup)(const SetupJob&)> const Kernels& kernelTable() {
-    static const Kernels table{&vertexKernel<L>, &renderTileKernel<L>, &shadeKernel<L>, Setup,
-                               &resolveKernel<L>};
+// One level's kernels at the lane type L, with setup in the double lanes D.
+template <class L, class D> const Kernels& kernelTable() {
+    static const Kernels table{&vertexKernel<L>, &renderTileKernel<L>, &shadeKernel<L>,
+                               &setupKernel<D>, &resolveKernel<L>};
     return table;
 }
 

@@ -50,51 +50,9 @@ ClipVertex intersect(const ClipVertex& in, double dIn, const ClipVertex& out, do
 
 int64_t floorDiv(int64_t a, int64_t b) { return a >= 0 ? a / b : -((-a + b - 1) / b); }
 
-// Planes through the three screen positions of a triangle, (x_i, y_i, f_i) for several f: the
-// positions' differences and the reciprocal of their determinant are shared by all of them.
-struct PlaneBasis {
-    double dx1, dy1, dx2, dy2, invDet;
-    PlaneBasis(const double x[3], const double y[3])
-        : dx1(x[1] - x[0]), dy1(y[1] - y[0]), dx2(x[2] - x[0]), dy2(y[2] - y[0]),
-          invDet(1.0 / (dx1 * dy2 - dx2 * dy1)) {}
-    // As a0 + dx (x - x[0]) + dy (y - y[0]).
-    Plane of(const double f[3]) const {
-        const double df1 = f[1] - f[0], df2 = f[2] - f[0];
-        return Plane{float(f[0]), float((df1 * dy2 - df2 * dy1) * invDet),
-                     float((df2 * dx1 - df1 * dx2) * invDet)};
-    }
-};
-
-// The varyings of a triangle's corners as emit reads them: corner(i, k) is varying k of corner i.
-// Clipped corners are the clipper's doubles.
-struct ClippedVaryings {
-    const ClipVertex* v[3];
-    double corner(int i, int k) const { return v[i]->v[k]; }
-};
-// Corners of a triangle that needs no clipping: the vertex stage's floats, read in place.
-struct VertexVaryings {
-    const float* const* planes; // the vertex stage's output (kOutVaryings + k)
-    size_t vertex[3];
-    float corner(int i, int k) const { return planes[kOutVaryings + k][vertex[i]]; }
-};
-
-// The record's varyings from its corners (corner[i]: which of vary's corners is the record's
-// vertex i). In the corners' own type: for floats this is float arithmetic, and the same bits
-// as in double: the difference of two floats whose exponents are at most 28 apart is exact in
-// double (53 bits), and one further apart rounds to the larger operand either way.
-// `out` holds v0[n], d1[n], d2[n] for the first n varyings.
-template <class Varyings>
-void writeVaryings(float* out, int n, const Varyings& vary, const int (&corner)[3]) {
-    for (int k = 0; k < n; ++k) {
-        const auto c0 = vary.corner(corner[0], k);
-        out[k] = float(c0);
-        out[n + k] = float(vary.corner(corner[1], k) - c0);
-        out[2 * n + k] = float(vary.corner(corner[2], k) - c0);
-    }
-}
-
-// The pixel bounds and edge functions of a positively oriented triangle with snapped corners
-// (X, Y); false when no pixel of the frame can be covered.
+// The pixel bounds and edge functions of a point's triangle (setupPoints), positively oriented,
+// with snapped corners (X, Y): setup.h's rules in int64, as setup.inl's lanes compute them for
+// triangles; false when no pixel of the frame can be covered.
 bool edgesAndBounds(const int64_t (&X)[3], const int64_t (&Y)[3], const SetupTarget& target,
                     TriSetup& t) {
     // Pixels whose centers 256 px + 128 can lie inside the bounds.
@@ -119,78 +77,62 @@ bool edgesAndBounds(const int64_t (&X)[3], const int64_t (&Y)[3], const SetupTar
     return true;
 }
 
-class TriangleEmitter {
-  public:
-    TriangleEmitter(const SetupTarget& t, TriList& out) : target_(t), out_(out) {}
+// The job of a run of the vertex stage's triangles.
+SetupJob vertexJob(const float* const* vertexOut, const uint32_t* indices,
+                   const SetupTarget& target, const ClipPlanes& planes) {
+    SetupJob job{{vertexOut[kOutCx], vertexOut[kOutCy], vertexOut[kOutCz], vertexOut[kOutCw]},
+                 {},
+                 indices,
+                 0,
+                 0,
+                 target.width,
+                 target.height,
+                 planes.gx,
+                 planes.gy,
+                 target.state,
+                 target.varyings,
+                 nullptr,
+                 nullptr,
+                 nullptr};
+    for (int k = 0; k < kVaryings; ++k) job.varyings[k] = vertexOut[kOutVaryings + k];
+    return job;
+}
 
-    // Projects, snaps and sets up one triangle whose corners are all inside the clip volume
-    // (w > 0). `vary` holds the corners' varyings in the same order.
-    template <class Varyings>
-    void emit(const ClipVertex* v0, const ClipVertex* v1, const ClipVertex* v2,
-              const Varyings& vary) {
-        const ClipVertex* v[3] = {v0, v1, v2};
-        int corner[3] = {0, 1, 2}; // which of vary's corners v[i] is
-        const double halfW = 0.5 * target_.width, halfH = 0.5 * target_.height;
-        int64_t X[3], Y[3];
-        double depth[3], invW[3];
-        for (int i = 0; i < 3; ++i) {
-            const double w = v[i]->p[3];
-            if (!(w > 0.0)) return;
-            invW[i] = 1.0 / w;
-            const double xs = (v[i]->p[0] * invW[i] + 1.0) * halfW;
-            const double ys = (1.0 - v[i]->p[1] * invW[i]) * halfH;
-            depth[i] = -v[i]->p[2] * invW[i];
-            if (!std::isfinite(xs) || !std::isfinite(ys) || !std::isfinite(depth[i])) return;
-            X[i] = std::llrint(xs * limits::kSubPixel);
-            Y[i] = std::llrint(ys * limits::kSubPixel);
-        }
-        int64_t area = (Y[0] - Y[1]) * (X[2] - X[0]) + (X[1] - X[0]) * (Y[2] - Y[0]);
-        if (area == 0) return;
-        if (area < 0) {
-            std::swap(v[1], v[2]);
-            std::swap(corner[1], corner[2]);
-            std::swap(X[1], X[2]);
-            std::swap(Y[1], Y[2]);
-            std::swap(depth[1], depth[2]);
-            std::swap(invW[1], invW[2]);
-        }
+// Runs kernels.setup on `job`'s triangles from `first`, count of them at most, writing straight
+// into `out` (growing the list writes nothing); returns how many triangles it did.
+size_t runSetup(const Kernels& kernels, SetupJob job, size_t first, size_t count, TriList& out) {
+    const size_t base = out.size(), stride = 3 * size_t(job.varyingCount);
+    out.records.resize(base + count);
+    out.varyings.resize((base + count) * stride);
+    job.first = first;
+    job.count = count;
+    job.out = out.records.data() + base;
+    job.varyingsOut = out.varyings.data() + base * stride;
+    const SetupDone done = kernels.setup(job);
+    out.records.resize(base + done.records);
+    out.varyings.resize((base + done.records) * stride);
+    return done.triangles;
+}
 
-        TriSetup t;
-        if (!edgesAndBounds(X, Y, target_, t)) return;
-
-        double x[3], y[3];
-        for (int i = 0; i < 3; ++i) {
-            x[i] = double(X[i]) / limits::kSubPixel;
-            y[i] = double(Y[i]) / limits::kSubPixel;
-        }
-        t.refX = float(x[0] - 0.5);
-        t.refY = float(y[0] - 0.5);
-        const double q1[3] = {0.0, invW[1], 0.0}, q2[3] = {0.0, 0.0, invW[2]};
-        const PlaneBasis basis(x, y);
-        t.depth = basis.of(depth);
-        t.rw = basis.of(invW);
-        t.q1 = basis.of(q1);
-        t.q2 = basis.of(q2);
-        t.state = target_.state;
-        t.varyings = nullptr; // TriList::link
-        t.varyingCount = uint16_t(target_.varyings);
-        t.unused = 0;
-        writeVaryings(out_.append(t), target_.varyings, vary, corner);
-    }
-
-  private:
-    const SetupTarget& target_;
-    TriList& out_;
-};
-
-// Sutherland–Hodgman against every plane some vertex is outside of, then a fan.
-void clipAndEmit(const ClipVertex (&tri)[3], unsigned outsideMask, const ClipPlanes& planes,
-                 TriangleEmitter& emitter) {
+// Triangle t, which has a corner outside a clip plane (or a NaN): culled when all its corners are
+// outside one plane, else clipped (Sutherland–Hodgman against every plane some corner is outside
+// of) and its polygon set up by the kernels, as a fan.
+void clipAndSetUp(const Kernels& kernels, const float* const* vertexOut, const uint32_t* indices,
+                  size_t t, const SetupJob& vertexJob, const ClipPlanes& planes, TriList& out) {
     ClipVertex bufA[kMaxPolygon], bufB[kMaxPolygon];
     ClipVertex* poly = bufA;
     ClipVertex* next = bufB;
+    unsigned outside[3] = {0, 0, 0};
+    for (int k = 0; k < 3; ++k) {
+        const size_t vi = indices ? indices[3 * t + k] : 3 * t + k;
+        for (int c = 0; c < 4; ++c) poly[k].p[c] = vertexOut[kOutCx + c][vi];
+        for (int c = 0; c < kVaryings; ++c) poly[k].v[c] = vertexOut[kOutVaryings + c][vi];
+        for (int plane = 0; plane < kClipPlanes; ++plane)
+            if (!(planes.distance(poly[k], plane) >= 0)) outside[k] |= 1u << plane;
+    }
+    if (outside[0] & outside[1] & outside[2]) return; // wholly outside one plane
+    const unsigned outsideMask = outside[0] | outside[1] | outside[2];
     int n = 3;
-    std::copy(tri, tri + 3, poly);
     for (int plane = 0; plane < kClipPlanes && n >= 3; ++plane) {
         if (!(outsideMask & (1u << plane))) continue;
         int m = 0;
@@ -208,33 +150,16 @@ void clipAndEmit(const ClipVertex (&tri)[3], unsigned outsideMask, const ClipPla
         std::swap(poly, next);
         n = m;
     }
-    for (int i = 1; i + 1 < n; ++i)
-        emitter.emit(&poly[0], &poly[i], &poly[i + 1],
-                     ClippedVaryings{{&poly[0], &poly[i], &poly[i + 1]}});
-}
-
-// One triangle, clipped if it needs to be.
-void setupOne(const float* const* vertexOut, const uint32_t* indices, size_t t,
-              const ClipPlanes& planes, TriangleEmitter& emitter) {
-    ClipVertex tri[3]; // positions; varyings only if clipped
-    VertexVaryings vary{vertexOut, {}};
-    unsigned outside[3] = {0, 0, 0};
-    for (int k = 0; k < 3; ++k) {
-        const size_t vi = indices ? indices[3 * t + k] : 3 * t + k;
-        vary.vertex[k] = vi;
-        for (int c = 0; c < 4; ++c) tri[k].p[c] = vertexOut[kOutCx + c][vi];
-        for (int plane = 0; plane < kClipPlanes; ++plane)
-            if (!(planes.distance(tri[k], plane) >= 0)) outside[k] |= 1u << plane;
+    if (n < 3) return;
+    static_assert(kMaxPolygon == kSetupMaxPolygon);
+    SetupPolygon polygon;
+    for (int i = 0; i < n; ++i) {
+        for (int c = 0; c < 4; ++c) polygon.clip[c][i] = poly[i].p[c];
+        for (int c = 0; c < kVaryings; ++c) polygon.varyings[c][i] = poly[i].v[c];
     }
-    if (outside[0] & outside[1] & outside[2]) return; // wholly outside one plane
-    const unsigned any = outside[0] | outside[1] | outside[2];
-    if (any == 0) {
-        emitter.emit(&tri[0], &tri[1], &tri[2], vary);
-    } else {
-        for (int k = 0; k < 3; ++k)
-            for (int c = 0; c < kVaryings; ++c) tri[k].v[c] = vary.corner(k, c);
-        clipAndEmit(tri, any, planes, emitter);
-    }
+    SetupJob job = vertexJob;
+    job.polygon = &polygon;
+    runSetup(kernels, job, 0, size_t(n - 2), out);
 }
 
 ClipPlanes clipPlanes(const SetupTarget& target) {
@@ -246,9 +171,7 @@ ClipPlanes clipPlanes(const SetupTarget& target) {
 
 void setupTriangles(const float* const* vertexOut, const uint32_t* indices, size_t first,
                     size_t count, const SetupTarget& target, TriList& out) {
-    const ClipPlanes planes = clipPlanes(target);
-    TriangleEmitter emitter(target, out);
-    for (size_t t = first; t < first + count; ++t) setupOne(vertexOut, indices, t, planes, emitter);
+    setupTriangles(sse2::scalarKernels(), vertexOut, indices, first, count, target, out);
 }
 
 void setupPoints(const float* const* vertexOut, const uint32_t* indices, size_t first, size_t count,
@@ -292,42 +215,17 @@ void setupPoints(const float* const* vertexOut, const uint32_t* indices, size_t 
 
 void setupTriangles(const Kernels& kernels, const float* const* vertexOut, const uint32_t* indices,
                     size_t first, size_t count, const SetupTarget& target, TriList& out) {
-    if (!kernels.setup) return setupTriangles(vertexOut, indices, first, count, target, out);
     const ClipPlanes planes = clipPlanes(target);
-    TriangleEmitter emitter(target, out);
-    SetupJob job{{vertexOut[kOutCx], vertexOut[kOutCy], vertexOut[kOutCz], vertexOut[kOutCw]},
-                 {},
-                 indices,
-                 first,
-                 count,
-                 target.width,
-                 target.height,
-                 planes.gx,
-                 planes.gy,
-                 target.state,
-                 target.varyings,
-                 nullptr,
-                 nullptr};
-    for (int k = 0; k < kVaryings; ++k) job.varyings[k] = vertexOut[kOutVaryings + k];
-    // The kernel writes straight into the list (growing it writes nothing), a chunk at a time so
-    // that the list's capacity stays near the records it keeps when many triangles are culled.
-    // It stops before a triangle with a corner outside a clip plane, which the scalar code here
-    // clips or culls.
+    const SetupJob job = vertexJob(vertexOut, indices, target, planes);
+    // A chunk at a time, so that the list's capacity stays near the records it keeps when many
+    // triangles are culled. The kernel stops before a triangle with a corner outside a clip
+    // plane, which is clipped or culled here.
     constexpr size_t kChunk = 256;
-    const size_t stride = 3 * size_t(target.varyings);
     for (size_t t = first, end = first + count; t < end;) {
-        const size_t base = out.size(), chunk = std::min(kChunk, end - t);
-        out.records.resize(base + chunk);
-        out.varyings.resize((base + chunk) * stride);
-        job.first = t;
-        job.count = chunk;
-        job.out = out.records.data() + base;
-        job.varyingsOut = out.varyings.data() + base * stride;
-        const SetupDone done = kernels.setup(job);
-        out.records.resize(base + done.records);
-        out.varyings.resize((base + done.records) * stride);
-        t += done.triangles;
-        if (t < end) setupOne(vertexOut, indices, t++, planes, emitter);
+        const size_t chunk = std::min(kChunk, end - t),
+                     done = runSetup(kernels, job, t, chunk, out);
+        t += done;
+        if (done < chunk) clipAndSetUp(kernels, vertexOut, indices, t++, job, planes, out);
     }
 }
 

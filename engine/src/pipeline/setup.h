@@ -3,7 +3,7 @@
 // Consumes: the vertex stage's clip positions and varyings (SoA), three indices per triangle.
 // Produces: TriSetup records (below) for the rasterizer, and per record its varyings apart:
 // - Clipping, in homogeneous clip space, against the near plane (z >= -w), the far plane
-//   (z <= w) and a guard band 4000 pixels outside the frame (pipeline_limits.h), Sutherland–Hodgman
+//   (z <= w) and a guard band 4000 pixels outside the frame (limits.h), Sutherland–Hodgman
 //   with every new vertex computed from the edge's inside end, so two triangles sharing an edge get
 //   the same clipped vertex; the polygon is fanned back into triangles.
 // - Screen mapping: xs = (x/w + 1) W/2, ys = (1 - y/w) H/2 (row 0 at the top), depth d = -z/w.
@@ -21,9 +21,13 @@
 //   lambda1/w1 and lambda2/w2 (affine on screen, for perspective-correct barycentrics).
 // - Varyings: the first SetupTarget::varyings of the vertex stage's (vertex.h Varying order:
 //   those the draw's fragments read), as v0, v1 - v0 and v2 - v0, in their part's array.
-// The scalar code here does all of it in double. Under AVX2 the wide kernels set up the
-// triangles that need no clipping four at a time (setup.inl), with the same operations in
-// double lanes: the same records (tests/kernel_test.cpp SetupKernel).
+// Where it runs: setup.cpp clips (in double) and drives; the rest is setup.inl's, one source
+// written over a double-lane type (simd/lanes.h WideD, WideD8, ScalarD) that every kernel table
+// instantiates: four triangles at a time in the AVX2 wide kernels, eight in the AVX-512 ones, one
+// in the scalar twins and the baseline. The clipper's polygons go through the same kernel. The
+// integer steps (snapping, area, bounds, edges) are exact in double, so the records are the ones
+// int64 arithmetic gives (tests/kernel_test.cpp SetupKernel holds every table to such an int64
+// setup, bit for bit). Points (setupPoints) are setup.cpp's alone, in int64.
 #pragma once
 
 #include "pipeline/limits.h"
@@ -99,8 +103,16 @@ struct SetupTarget {
     int varyings;      // how many varyings the records keep (kR.. in Varying order)
 };
 
-// Setup's fast path (setup.inl): the triangles that need no clipping, set up in lanes. The rest
-// is setup.cpp's, which calls it.
+// The convex polygon setup.cpp's clipper leaves of a triangle, in double: its corners' clip
+// positions (x, y, z, w) and varyings. It is set up as a fan from corner 0: triangle i has the
+// corners 0, i + 1 and i + 2.
+inline constexpr int kSetupMaxPolygon = 9; // a triangle clipped by six planes
+struct SetupPolygon {
+    double clip[4][kSetupMaxPolygon];
+    double varyings[kVaryings][kSetupMaxPolygon];
+};
+
+// A run of triangles for kernels.setup (setup.inl): from the vertex stage, or a clipped polygon.
 struct SetupJob {
     const float* clip[4];             // the vertex stage's clip-space x, y, z, w planes
     const float* varyings[kVaryings]; // and its varyings
@@ -112,9 +124,13 @@ struct SetupJob {
     int varyingCount;                 // per corner
     TriSetup* out;                    // room for `count` records
     float* varyingsOut;               // and for their varyings (3 * varyingCount each)
+    // Not null: the triangles are [first, first + count) of this polygon's fan instead, all of
+    // them set up (clip, varyings and indices are not read).
+    const SetupPolygon* polygon;
 };
-// Triangles done from `first` on (up to the first that has a corner outside a clip plane, which
-// is left to the caller's clipper), and the records written for them (culled ones have none).
+// Triangles done from `first` on and the records written for them (culled ones have none). From
+// the vertex stage, up to the first triangle that has a corner outside a clip plane, which is
+// left to the caller's clipper.
 struct SetupDone {
     size_t triangles, records;
 };
@@ -122,8 +138,12 @@ struct SetupDone {
 struct Kernels;
 
 // Sets up triangles [first, first + count) of `indices` (three per triangle; null: vertex
-// 3t, 3t+1, 3t+2) and appends them to `out` (whose varyingCount the target's must be).
-// `vertexOut` points at kVertexOut planes.
+// 3t, 3t+1, 3t+2) and appends them to `out` (whose varyingCount the target's must be), with
+// kernels.setup: runs of triangles that need no clipping in its lanes, the others clipped here
+// and their polygons handed to it. `vertexOut` points at kVertexOut planes.
+void setupTriangles(const Kernels& kernels, const float* const* vertexOut, const uint32_t* indices,
+                    size_t first, size_t count, const SetupTarget& target, TriList& out);
+// The same records with the baseline's scalar kernels (every table gives the same).
 void setupTriangles(const float* const* vertexOut, const uint32_t* indices, size_t first,
                     size_t count, const SetupTarget& target, TriList& out);
 
@@ -133,10 +153,5 @@ void setupTriangles(const float* const* vertexOut, const uint32_t* indices, size
 // its vertex's varyings (a triangle inside that pixel with constant planes).
 void setupPoints(const float* const* vertexOut, const uint32_t* indices, size_t first, size_t count,
                  const SetupTarget& target, TriList& out);
-
-// The same records, with the triangles that need no clipping set up by kernels.setup (in
-// lanes, setup.inl) where the kernels have it.
-void setupTriangles(const Kernels& kernels, const float* const* vertexOut, const uint32_t* indices,
-                    size_t first, size_t count, const SetupTarget& target, TriList& out);
 
 } // namespace gz
