@@ -6,8 +6,8 @@
 // inside its own namespace (gz::mathtest), for ShadeParams and the lane permutations.
 #define GZ_ISA mathtest
 #define GZ_ISA_FMA 0
-#include "pipeline/kernels.h"
 #include "math_probe.h"
+#include "pipeline/kernels.h"
 #include "simd/cpu.h"
 #include "simd/lanes.h"
 
@@ -262,6 +262,33 @@ INSTANTIATE_TEST_SUITE_P(EveryIsa, KernelMathAtIsa, testing::ValuesIn(probesThis
                          [](const testing::TestParamInfo<mathprobe::Probe>& info) {
                              return std::string(info.param.name);
                          });
+
+// The double lane of setup at the baseline (simd/lanes.h ScalarD, here built for SSE2 alone, as
+// the baseline kernels are): floor, built from rint without a floor instruction, and rint give
+// std::floor's and std::nearbyint's bits (ties to even, the sign of -0 kept) below 2^51; select
+// picks a's bits or b's.
+TEST(DoubleLanes, BaselineFloorRintAndSelectAreExact) {
+    std::vector<double> values = {0.0,    -0.0,   0.5,     -0.5,         1.5,
+                                  -1.5,   2.5,    -2.5,    1.0,          -1.0,
+                                  0.25,   -0.75,  1e-300,  -1e-300,      255.5,
+                                  -127.0, 0x1p50, -0x1p50, 0x1p51 - 0.5, -(0x1p51 - 0.5)};
+    std::mt19937_64 rng(5);
+    std::uniform_real_distribution<double> u(-1.0, 1.0);
+    for (int i = 0; i < 20000; ++i) {
+        const double scale = std::ldexp(1.0, int(rng() % 51));
+        values.push_back(u(rng) * scale);
+        values.push_back(std::round(u(rng) * scale) + 0.5 * double(rng() % 2)); // ties
+    }
+    const auto bits = [](double v) { return std::bit_cast<uint64_t>(v); };
+    for (const double v : values) {
+        EXPECT_EQ(bits(ScalarD::floor(v)), bits(std::floor(v))) << v;
+        EXPECT_EQ(bits(ScalarD::rint(v)), bits(std::nearbyint(v) == 0 ? 0.0 : std::nearbyint(v)))
+            << v; // rint gives +0 for -0 and for values rounding to zero (lanes.h)
+        EXPECT_EQ(bits(ScalarD::select(true, v, -v)), bits(v));
+        EXPECT_EQ(bits(ScalarD::select(false, v, -v)), bits(-v));
+    }
+    EXPECT_TRUE(std::isnan(ScalarD::floor(std::numeric_limits<double>::quiet_NaN())));
+}
 
 // The lane permutations the fragment queue packs and unpacks with (simd/lanes.h): for every mask
 // of 8 lanes, compress lists the set lanes in ascending order and expand is its inverse.

@@ -103,6 +103,9 @@ SetupDone setupLanes(const SetupJob& job, const T* const* clip, const T* const* 
                              D::min(D::floor((maxX - 128.0) * perSub), F(job.width - 1.0)),
                              D::min(D::floor((maxY - 128.0) * perSub), F(job.height - 1.0))};
         keep &= (bounds[0] <= bounds[2]) & (bounds[1] <= bounds[3]);
+        // Nothing more to do for a group of culled triangles (one at a time, most often: the
+        // scalar twins').
+        if (D::bits(keep) == 0 && (toClip & ((1u << lanes) - 1u)) == 0) continue;
 
         // Edges, edge e opposite corner e, with the top-left rule: floor((E - bias) / 256) at the
         // pixel (0, 0)'s center.
