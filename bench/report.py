@@ -61,8 +61,13 @@ for isa, lanes in (("avx2", 8), ("avx512", 16)):
                              f"{fw / 1e6:.1f} M frag/s | {m['ratio']:.2f}x | {b / 1e6:.0f} M frag/s | "
                              f"{100 * fw / b:.0f}% |")
 
-lines += ["", "## Vertex stage (64k vertices)", "", "| variant | scalar twin | 8 lanes | ratio |",
-          "|---|---|---|---|"]
+# The level the CPU's best kernels run (the frames report it): vertexStage and setupRaster run it.
+BEST_ISA = max((f.get("gz_isa", "") for f in frames), key=lambda i: i == "avx512")
+WIDE = f"{BEST_ISA} wide" if BEST_ISA else "wide"
+
+lines += ["", "## Vertex stage (64k vertices)", "",
+          f"At the best ISA level this CPU runs ({BEST_ISA or 'unknown'}).", "",
+          f"| variant | scalar twin | {WIDE} | ratio |", "|---|---|---|---|"]
 for variant, label in (("", "transform + normals"), ("_gouraud3", "+ Gouraud, 3 lights")):
     s = median(f"vertexStage/scalar{variant}")
     w = median(f"vertexStage/simd{variant}")
@@ -71,7 +76,8 @@ for variant, label in (("", "transform + normals"), ("_gouraud3", "+ Gouraud, 3 
                      f"{w['vertices/s'] / 1e6:.1f} M vert/s | {w['vertices/s'] / s['vertices/s']:.2f}x |")
 
 lines += ["", "## Setup + raster by triangle size (colors only, depth test, 1 thread)", "",
-          "| pixels per triangle | scalar: triangles/s | 8 lanes: triangles/s | 8 lanes: fragments/s |",
+          f"At the best ISA level this CPU runs ({BEST_ISA or 'unknown'}).", "",
+          f"| pixels per triangle | scalar: triangles/s | {WIDE}: triangles/s | {WIDE}: fragments/s |",
           "|---|---|---|---|"]
 for area in (1, 16, 256, 65000):
     s = median(f"setupRaster/scalar/{area}")
@@ -79,6 +85,31 @@ for area in (1, 16, 256, 65000):
     if s and w:
         lines.append(f"| {area} | {s['triangles/s'] / 1e6:.2f} M | {w['triangles/s'] / 1e6:.2f} M | "
                      f"{w['fragments/s'] / 1e6:.0f} M |")
+
+SCENES = ("sphere_8k", "sphere_500k", "teapot_gouraud", "teapot_phong", "overdraw_4x")
+lines += ["", "## Whole frames: SIMD against the scalar twin (1 thread)", "",
+          "Each scene's frame on the wide kernels and on their 1-lane scalar twin (the same source),",
+          "rendered in turns (`gz_bench` `simdVsScalar/<isa>_<scene>`; times are the median renderings).", "",
+          "| scene | level | scalar twin | SIMD | ratio |", "|---|---|---|---|---|"]
+for isa in ("avx512", "avx2"):
+    for scene in SCENES:
+        m = median(f"simdVsScalar/{isa}_{scene}")
+        if m and "ratio" in m:
+            lines.append(f"| {scene} | {isa} | {m['scalar_ms']:.1f} ms | {m['simd_ms']:.1f} ms | "
+                         f"{m['ratio']:.2f}x |")
+
+lines += ["", "## A Phong frame against its lighting alone (1 thread)", "",
+          "The frame (SIMD) against `gz::shadeFragments` on as many fragments as the frame lit (`lit`: each",
+          "visible pixel once), with the scene's lights and material, 1024 coherent fragments per call",
+          "(L1-resident: the kernel's own speed), timed in turns (`phongFrameVsShade/<isa>_<scene>`).", "",
+          "| scene | level | lit fragments | frame | shadeFragments | frame / shade |",
+          "|---|---|---|---|---|---|"]
+for isa in ("avx512", "avx2"):
+    for scene in ("sphere_8k", "teapot_phong"):
+        m = median(f"phongFrameVsShade/{isa}_{scene}")
+        if m and "ratio" in m:
+            lines.append(f"| {scene} | {isa} | {m['lit'] / 1e6:.2f} M | {m['frame_ms']:.2f} ms | "
+                         f"{m['shade_ms']:.2f} ms | {m['ratio']:.2f}x |")
 
 lines += ["", "## Reading the frame back (1920x1080, every tile drawn)", "",
           "| read-back | 1 thread | all threads |", "|---|---|---|"]
@@ -103,7 +134,6 @@ for arg, label in (("0", "one chunk (one thread)"), ("1048576", "1 MiB chunks in
 # bins while its one rasterizer thread draws), Gz --threads 1 against llvmpipe wholly on its
 # calling thread (LP_NUM_THREADS=0), and every core on both sides.
 ONE, ONE_LP0, ALL, ONE_AVX2 = "1", "1, LP 0", "all", "1, avx2"
-BEST_ISA = max((f.get("gz_isa", "") for f in frames), key=lambda i: i == "avx512")
 
 
 def setting(f):
