@@ -118,25 +118,30 @@ class Parser {
         }
     }
 
-    bool object(Json& out, bool keep, int depth) {
-        out.type = Json::Type::Object;
+    // An object's members or an array's elements, up to `close`: each kept one parsed into a new
+    // item of `out` (with its name, for an object), the others parsed and dropped.
+    bool members(Json& out, bool keep, int depth, char close) {
         ++at_;
         space();
-        if (peek() == '}') {
+        if (peek() == close) {
             ++at_;
             return true;
         }
         for (;;) {
             space();
-            if (peek() != '"') return false;
-            std::string key;
-            if (!string(&key)) return false;
-            space();
-            if (peek() != ':') return false;
-            ++at_;
-            space();
-            if (keep && keptMember(key)) {
-                out.names.push_back(std::move(key));
+            bool kept = keep;
+            if (close == '}') {
+                if (peek() != '"') return false;
+                std::string key;
+                if (!string(&key)) return false;
+                space();
+                if (peek() != ':') return false;
+                ++at_;
+                space();
+                kept = keep && keptMember(key);
+                if (kept) out.names.push_back(std::move(key));
+            }
+            if (kept) {
                 out.items.emplace_back();
                 if (!value(out.items.back(), true, depth + 1)) return false;
             } else {
@@ -148,38 +153,20 @@ class Parser {
                 ++at_;
                 continue;
             }
-            if (peek() != '}') return false;
+            if (peek() != close) return false;
             ++at_;
             return true;
         }
     }
 
+    bool object(Json& out, bool keep, int depth) {
+        out.type = Json::Type::Object;
+        return members(out, keep, depth, '}');
+    }
+
     bool array(Json& out, bool keep, int depth) {
         out.type = Json::Type::Array;
-        ++at_;
-        space();
-        if (peek() == ']') {
-            ++at_;
-            return true;
-        }
-        for (;;) {
-            space();
-            if (keep) {
-                out.items.emplace_back();
-                if (!value(out.items.back(), true, depth + 1)) return false;
-            } else {
-                Json skipped;
-                if (!value(skipped, false, depth + 1)) return false;
-            }
-            space();
-            if (peek() == ',') {
-                ++at_;
-                continue;
-            }
-            if (peek() != ']') return false;
-            ++at_;
-            return true;
-        }
+        return members(out, keep, depth, ']');
     }
 
     static int hexDigit(char c) {
