@@ -80,12 +80,12 @@ void simdVsScalar(benchmark::State& state, const char* scene, gz::Isa isa) {
 
 // A Phong frame against its lighting alone: the frame (one thread, simd, at the level `isa`) and
 // gz::shadeFragments on as many fragments as the frame lit (its `lit`: each visible pixel once),
-// with the scene's three lights and material (as bench/scenes/<scene>.scene sets them), timed in
+// with the scene's lights and material (read from its script), timed in
 // turns. The fragments for shadeFragments are the front of a sphere, 1024 at a time (L1-resident,
 // neighbouring lanes with neighbouring normals, as in shade_bench.cpp): the kernel at its own
 // speed, which is what the frame's lighting would cost if nothing else did. Counters "frame_ms",
 // "shade_ms" and "ratio" (frame / shade).
-void phongFrameVsShade(benchmark::State& state, const char* scene, float shininess, gz::Isa isa) {
+void phongFrameVsShade(benchmark::State& state, const char* scene, gz::Isa isa) {
     if (!gz::isaSupported(isa)) {
         state.SkipWithError("this CPU does not run the ISA level");
         return;
@@ -102,10 +102,17 @@ void phongFrameVsShade(benchmark::State& state, const char* scene, float shinine
         in[3][i] = 1.f, in[4][i] = 1.f, in[5][i] = 1.f;
         in[6][i] = x, in[7][i] = y, in[8][i] = z - 2.3f;
     }
-    const std::array<gz::Light, 3> lights = {gz::Light{{0, -1, 0}, {1, 0.1f, 0.1f}},
-                                             gz::Light{{-1, 0, 0}, {0.1f, 1, 0.1f}},
-                                             gz::Light{{0, 0, -1}, {0.1f, 0.1f, 1}}};
-    const gz::Material material{0.1f, 0.3f, 0.6f, shininess};
+    // The scene's lights and material, as its script sets them (addLight dx dy dz r g b;
+    // material kA kD kS s).
+    std::vector<gz::Light> lights;
+    gz::Material material{};
+    for (const gz::script::Command& c : script.commands) {
+        const float* a = c.args;
+        if (c.op == gz::script::Op::AddLight)
+            lights.push_back({{a[0], a[1], a[2]}, {a[3], a[4], a[5]}});
+        else if (c.op == gz::script::Op::Material)
+            material = {a[0], a[1], a[2], a[3]};
+    }
     const gz::FragmentsIn fin{in[0].data(), in[1].data(), in[2].data(), in[3].data(), in[4].data(),
                               in[5].data(), in[6].data(), in[7].data(), in[8].data(), n};
     const gz::ColorsOut fout{out[0].data(), out[1].data(), out[2].data()};
@@ -158,8 +165,8 @@ BENCHMARK_CAPTURE(simdVsScalar, avx2_sphere_500k, "sphere_500k", gz::Isa::Avx2)-
 BENCHMARK_CAPTURE(simdVsScalar, avx2_teapot_gouraud, "teapot_gouraud", gz::Isa::Avx2)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(simdVsScalar, avx2_teapot_phong, "teapot_phong", gz::Isa::Avx2)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(simdVsScalar, avx2_overdraw_4x, "overdraw_4x", gz::Isa::Avx2)->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(phongFrameVsShade, avx512_sphere_8k, "sphere_8k", 12.f, gz::Isa::Avx512)->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(phongFrameVsShade, avx512_teapot_phong, "teapot_phong", 3.f, gz::Isa::Avx512)->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(phongFrameVsShade, avx2_sphere_8k, "sphere_8k", 12.f, gz::Isa::Avx2)->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(phongFrameVsShade, avx2_teapot_phong, "teapot_phong", 3.f, gz::Isa::Avx2)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(phongFrameVsShade, avx512_sphere_8k, "sphere_8k", gz::Isa::Avx512)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(phongFrameVsShade, avx512_teapot_phong, "teapot_phong", gz::Isa::Avx512)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(phongFrameVsShade, avx2_sphere_8k, "sphere_8k", gz::Isa::Avx2)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(phongFrameVsShade, avx2_teapot_phong, "teapot_phong", gz::Isa::Avx2)->Unit(benchmark::kMillisecond);
 // clang-format on

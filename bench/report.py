@@ -62,7 +62,8 @@ for isa, lanes in (("avx2", 8), ("avx512", 16)):
                              f"{100 * fw / b:.0f}% |")
 
 # The level the CPU's best kernels run (the frames report it): vertexStage and setupRaster run it.
-BEST_ISA = max((f.get("gz_isa", "") for f in frames), key=lambda i: i == "avx512")
+BEST_ISA = ("avx512" if any(f.get("gz_isa") == "avx512" for f in frames)
+            else frames[0].get("gz_isa", "") if frames else "")
 WIDE = f"{BEST_ISA} wide" if BEST_ISA else "wide"
 
 lines += ["", "## Vertex stage (64k vertices)", "",

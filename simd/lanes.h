@@ -1,4 +1,5 @@
-// simd/lanes.h — the lane vocabulary the kernels are written in, at two widths.
+// simd/lanes.h — the lane vocabulary the kernels are written in: float lanes at 1, 4, 8 and 16
+// lanes, double lanes at 1, 4 and 8.
 //
 // Include this only from a kernels_<isa>.cpp, after defining
 //   GZ_ISA         the namespace to build in (avx2, sse2 or avx512),
@@ -15,10 +16,11 @@
 //   WideD (AVX2 build), WideD8 (AVX-512 build), ScalarD  double lanes (4, 8 and 1) for triangle
 //           setup, with the same names and semantics (at the end of this file);
 //   Int64x4 four int64 lanes for the raster's edges.
-// Both expose the same names with the same semantics, operation for operation, so a kernel
-// template instantiated with either computes bit-identical results per lane. In particular
-// madd(a, b, c) (and nmadd, msub) is one fused multiply-add at both widths when GZ_ISA_FMA, and
-// a rounded multiply then add at both widths otherwise (the build passes -ffp-contract=off so
+// The float lane types (Wide, Wide16, Twice<Wide>, Scalar) expose the same names with the same
+// semantics, operation for operation, as do the double ones among themselves, so a kernel
+// template instantiated with any of them computes bit-identical results per lane. In particular
+// madd(a, b, c) (and nmadd, msub) is one fused multiply-add at every width when GZ_ISA_FMA, and
+// a rounded multiply then add at every width otherwise (the build passes -ffp-contract=off so
 // the compiler never fuses on its own); min/max follow the SSE rule (the second operand when
 // unordered).
 //
@@ -514,7 +516,7 @@ struct Int64x4 {
 //   never contracts), a double converting to F as a broadcast; min/max the SSE rule (the second
 //   operand when unordered); abs.
 // - M: masks from the comparisons, ordered (false where a lane is NaN) but for != (true there);
-//   & | &= between masks, mnot, select(m, a, b) (a where m), bits(m) (lane j at bit j).
+//   & | &= between masks, select(m, a, b) (a where m), bits(m) (lane j at bit j).
 // - floor, exact; rint, the nearest integer with ties to even (llrint in the default rounding
 //   mode), for |v| < 2^51: v + 1.5 * 2^52 rounds v to an integer, and taking 1.5 * 2^52 away
 //   again is exact (and gives +0, never -0); finite(v): |v| < inf (false for NaN).
@@ -554,7 +556,6 @@ struct WideD {
     static F max(F a, F b) { return F(_mm256_max_pd(a.v, b.v)); }
     static F abs(F a) { return F(_mm256_andnot_pd(_mm256_set1_pd(-0.0), a.v)); }
     static F select(M m, F a, F b) { return F(_mm256_blendv_pd(b.v, a.v, m.v)); }
-    static M mnot(M m) { return {_mm256_xor_pd(m.v, _mm256_castsi256_pd(_mm256_set1_epi64x(-1)))}; }
     static unsigned bits(M m) { return unsigned(_mm256_movemask_pd(m.v)); }
 
     static F floor(F v) { return F(_mm256_floor_pd(v.v)); }
@@ -617,7 +618,6 @@ struct WideD8 {
     static F max(F a, F b) { return F(_mm512_max_pd(a.v, b.v)); }
     static F abs(F a) { return F(bitwise(_mm512_andnot_si512, a.v, -0.0)); }
     static F select(M m, F a, F b) { return F(_mm512_mask_blend_pd(m.v, b.v, a.v)); }
-    static M mnot(M m) { return {__mmask8(~m.v)}; }
     static unsigned bits(M m) { return unsigned(m.v); }
 
     static F floor(F v) {
@@ -662,7 +662,6 @@ struct ScalarD {
         return _mm_cvtsd_f64(
             _mm_or_pd(_mm_and_pd(mask, _mm_set_sd(a)), _mm_andnot_pd(mask, _mm_set_sd(b))));
     }
-    static M mnot(M m) { return !m; }
     static unsigned bits(M m) { return m ? 1u : 0u; }
 
 #if GZ_ISA_FMA

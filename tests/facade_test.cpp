@@ -2,10 +2,11 @@
 // each bad argument is a gz::Error with its message that leaves the state as it was.
 #include <gz/gz.h>
 
+#include "scenes.h"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <cstring>
 #include <functional>
 #include <limits>
 #include <string>
@@ -28,13 +29,7 @@ void expectError(const std::function<void()>& call, const std::string& what,
     }
 }
 
-// The same format, size and values, bit for bit.
-bool sameBits(const Image& a, const Image& b) {
-    if (a.format() != b.format() || a.width() != b.width() || a.height() != b.height())
-        return false;
-    if (a.format() == PixelFormat::Rgba8) return a.bytes() == b.bytes();
-    return std::memcmp(a.data().data(), b.data().data(), a.data().size() * sizeof(float)) == 0;
-}
+using gztest::sameBits;
 
 // A lit, depth-tested triangle over most of a 16 x 12 frame (orthographic, identity view).
 Mesh triangle() {

@@ -232,8 +232,9 @@ TEST(Points, EveryBackendBitForBitAndTheReference) {
                     // Points sit at random positions, a pixel edge within float rounding of
                     // one is unlikely: every pixel within one 8-bit step, at most 2 not.
                     EXPECT_LE(a.offByMoreThanOne, 2u) << what << " " << describe(o);
-                    if (o.backend == gz::Backend::Scalar)
+                    if (o.backend == gz::Backend::Scalar) {
                         EXPECT_TRUE(sameBits(first, img)) << what << " " << describe(o);
+                    }
                     first = img;
                 }
             }

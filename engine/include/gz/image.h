@@ -42,36 +42,36 @@ class Image {
 
     // Rgba32F only (else gz::Error): the 4 floats of pixel (x, y), and all of them.
     const float* pixel(int x, int y) const {
-        if (format_ != PixelFormat::Rgba32F) wrongFormat("pixel()");
-        return &rgba_[(size_t(y) * w_ + x) * 4];
+        require(PixelFormat::Rgba32F, "pixel()");
+        return &rgba_[at(x, y)];
     }
     float* pixel(int x, int y) {
-        if (format_ != PixelFormat::Rgba32F) wrongFormat("pixel()");
-        return &rgba_[(size_t(y) * w_ + x) * 4];
+        require(PixelFormat::Rgba32F, "pixel()");
+        return &rgba_[at(x, y)];
     }
     const std::vector<float>& data() const {
-        if (format_ != PixelFormat::Rgba32F) wrongFormat("data()");
+        require(PixelFormat::Rgba32F, "data()");
         return rgba_;
     }
 
     // Rgba8 only (else gz::Error): the 4 bytes of pixel (x, y), and all of them.
     const uint8_t* pixel8(int x, int y) const {
-        if (format_ != PixelFormat::Rgba8) wrongFormat("pixel8()");
-        return &rgba8_[(size_t(y) * w_ + x) * 4];
+        require(PixelFormat::Rgba8, "pixel8()");
+        return &rgba8_[at(x, y)];
     }
     uint8_t* pixel8(int x, int y) {
-        if (format_ != PixelFormat::Rgba8) wrongFormat("pixel8()");
-        return &rgba8_[(size_t(y) * w_ + x) * 4];
+        require(PixelFormat::Rgba8, "pixel8()");
+        return &rgba8_[at(x, y)];
     }
     const std::vector<uint8_t>& bytes() const {
-        if (format_ != PixelFormat::Rgba8) wrongFormat("bytes()");
+        require(PixelFormat::Rgba8, "bytes()");
         return rgba8_;
     }
 
     // Channel c (0..3: R G B A) of pixel (x, y) as a float, in either format: the float itself,
     // or byte / 255 (as toFormat(PixelFormat::Rgba32F) gives it).
     float value(int x, int y, int c) const {
-        const size_t i = (size_t(y) * w_ + x) * 4 + size_t(c);
+        const size_t i = at(x, y) + size_t(c);
         return format_ == PixelFormat::Rgba32F ? rgba_[i] : float(rgba8_[i]) / 255.f;
     }
 
@@ -104,6 +104,10 @@ class Image {
 
   private:
     [[noreturn]] void wrongFormat(const char* accessor) const;
+    void require(PixelFormat f, const char* accessor) const {
+        if (format_ != f) wrongFormat(accessor);
+    }
+    size_t at(int x, int y) const { return (size_t(y) * w_ + x) * 4; } // pixel (x, y)'s first value
 
     int w_ = 0, h_ = 0;
     PixelFormat format_ = PixelFormat::Rgba32F;

@@ -6,15 +6,21 @@
 // rounded apart as toUnorm8 rounds them.
 template <class L> inline typename L::I unorm8(typename L::F v) {
     using F = typename L::F;
-    const F c = L::min(L::max(v, F(0.f)), F(1.f));
-    return L::truncToInt(c * F(255.f) + F(0.5f));
+    return L::truncToInt(clamp01<L>(v) * F(255.f) + F(0.5f));
+}
+
+// An RGBA8 pixel's word in each lane: R in the low byte, A in the high one (the bytes' order in
+// memory on x86, as 8-bit RGBA files hold them).
+template <class L>
+inline typename L::I rgba8Word(typename L::F r, typename L::F g, typename L::F b, typename L::F a) {
+    return unorm8<L>(r) | L::shiftLeft(unorm8<L>(g), 8) | L::shiftLeft(unorm8<L>(b), 16) |
+           L::shiftLeft(unorm8<L>(a), 24);
 }
 
 // Stores the colors of lanes `mask` of a pair's step at `lane` in the frame's format (raster.h).
 template <class L, ColorFormat Format>
 inline void storeColor(float* pairColor, int lane, typename L::M mask, typename L::F r,
                        typename L::F g, typename L::F b, typename L::F a) {
-    using I = typename L::I;
     float* p = pairColor + lane;
     if constexpr (Format == ColorFormat::Rgba32F) {
         constexpr int n = limits::kPairSize;
@@ -23,8 +29,6 @@ inline void storeColor(float* pairColor, int lane, typename L::M mask, typename 
         L::store(p + 2 * n, L::select(mask, b, L::load(p + 2 * n)));
         L::store(p + 3 * n, L::select(mask, a, L::load(p + 3 * n)));
     } else {
-        const I word = unorm8<L>(r) | L::shiftLeft(unorm8<L>(g), 8) |
-                       L::shiftLeft(unorm8<L>(b), 16) | L::shiftLeft(unorm8<L>(a), 24);
-        L::store(p, L::select(mask, L::asFloat(word), L::load(p)));
+        L::store(p, L::select(mask, L::asFloat(rgba8Word<L>(r, g, b, a)), L::load(p)));
     }
 }

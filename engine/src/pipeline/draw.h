@@ -49,7 +49,7 @@ class DrawDriver {
     tbb::task_arena& arena_;
     // Buffers kept between draws: the vertex stage's output for an indexed mesh, setup blocks,
     // and per thread of the arena a block of an unindexed mesh's vertex stage output and the
-    // zero-padded copy of a last partial stamp of input.
+    // zero-padded copy of a last partial vector (kMaxLanes) of input.
     SoaPlanes<kVertexOut> vout_;
     std::vector<TriList> setupParts_;
     std::vector<Bins::PartBins> setupBins_;

@@ -6,8 +6,9 @@
 namespace gz::limits {
 
 // Screen tiles: 64x64 pixels (llvmpipe's TILE_ORDER 6). While a tile's triangles are drawn its
-// depth (16 KiB) and visible-surface ids (16 KiB) stay in L1/L2; its color (16 KiB in RGBA8)
-// is written once per visible pixel.
+// depth (16 KiB) and visible-surface ids (16 KiB) stay in L1/L2, and its color (16 KiB in
+// RGBA8): Color draws write it at every fragment that passes the depth test, Phong ones once per
+// visible pixel.
 inline constexpr int kTileOrder = 6;
 inline constexpr int kTileSize = 1 << kTileOrder;
 
@@ -18,38 +19,11 @@ inline constexpr int kStampH = 2;
 inline constexpr int kStampSize = kStampW * kStampH;
 
 // Pixel offsets of a stamp's lanes: two 2x2 quads side by side (the kernels' lane order, and
-// so the tile buffers' order inside a stamp).
+// so the tile buffers' order inside a stamp); the pair tables below are built on it.
 //   lane:  0 1 | 4 5
 //          2 3 | 6 7
-// (Not inline: the kernels load these by address, and an inline variable would be a weak
-// symbol that the ISA kernels' objects share with the rest; as plain constexpr each translation
-// unit keeps its own copy. tests/check_isa_symbols.cmake checks the objects.)
-alignas(32) constexpr int32_t kStampLaneX[kStampSize] = {0, 1, 0, 1, 2, 3, 2, 3};
-alignas(32) constexpr int32_t kStampLaneY[kStampSize] = {0, 0, 1, 1, 0, 0, 1, 1};
-
-// The inverse: the lane of the stamp's pixel (x, y), as kStampLane.lane[y][x].
-struct StampLanes {
-    int8_t lane[kStampH][kStampW];
-};
-consteval StampLanes makeStampLanes() {
-    StampLanes s{};
-    for (int lane = 0; lane < kStampSize; ++lane)
-        s.lane[kStampLaneY[lane]][kStampLaneX[lane]] = int8_t(lane);
-    return s;
-}
-constexpr StampLanes kStampLane = makeStampLanes();
-// The tables are one layout: each lane a distinct pixel of the stamp.
-consteval bool stampLanesAgree() {
-    bool seen[kStampSize] = {};
-    for (int lane = 0; lane < kStampSize; ++lane) {
-        const int x = kStampLaneX[lane], y = kStampLaneY[lane];
-        if (x < 0 || x >= kStampW || y < 0 || y >= kStampH || seen[y * kStampW + x]) return false;
-        if (kStampLane.lane[y][x] != lane) return false;
-        seen[y * kStampW + x] = true;
-    }
-    return true;
-}
-static_assert(stampLanesAgree());
+constexpr int32_t kStampLaneX[kStampSize] = {0, 1, 0, 1, 2, 3, 2, 3};
+constexpr int32_t kStampLaneY[kStampSize] = {0, 0, 1, 1, 0, 0, 1, 1};
 
 // A pair is two stamps side by side, 8x2 pixels: the raster's and the fragment stage's unit of
 // work, 16 lanes (one vector of 16, two of 8, four of 4, or 16 steps of one). A tile's buffers
@@ -64,6 +38,10 @@ inline constexpr int kPixelsPerTile = kTileSize * kTileSize;
 // The widest lane type (AVX-512's 16 floats): vertex arrays are padded to a multiple of it.
 inline constexpr int kMaxLanes = kPairSize;
 
+// A pair's lanes, as (x, y) offsets in int32 and float. (Not inline: the kernels load these by
+// address, and an inline variable would be a weak symbol that the ISA kernels' objects share
+// with the rest; as plain constexpr each translation unit keeps its own copy.
+// tests/check_isa_symbols.cmake checks the objects.)
 alignas(64) constexpr int32_t kPairLaneX[kPairSize] = {0, 1, 0, 1, 2, 3, 2, 3,
                                                        4, 5, 4, 5, 6, 7, 6, 7};
 alignas(64) constexpr int32_t kPairLaneY[kPairSize] = {0, 0, 1, 1, 0, 0, 1, 1,
@@ -84,7 +62,7 @@ consteval PairLanes makePairLanes() {
 }
 constexpr PairLanes kPairLane = makePairLanes();
 // One layout: a pair's first 8 lanes are a stamp's, its last 8 the next stamp's, 4 pixels on;
-// the float tables equal the int ones.
+// the float tables equal the int ones; each lane a distinct pixel (the inverse gives it back).
 consteval bool pairLanesAgree() {
     for (int lane = 0; lane < kPairSize; ++lane) {
         const int stamp = lane / kStampSize, inStamp = lane % kStampSize;
@@ -106,7 +84,7 @@ inline constexpr int kSubPixel = 1 << kSubPixelBits;
 // beyond the frame on every side. So snapped coordinates lie in [-2^20, 3*2^20) and an edge's
 // coefficients (differences of two coordinates) are below 2^22 in magnitude. Per tile, an edge
 // that is neither all-in nor all-out has |E| <= 2 * 2^22 * 63 < 2^30 at every pixel of the
-// tile (E in units of 1/256 pixel, see setup.h), so the per-stamp coverage test runs in int32
+// tile (E in units of 1/256 pixel, see setup.h), so the per-unit coverage test runs in int32
 // lanes; the triangle-level constants stay in int64.
 inline constexpr int kMaxFrameSize = 8192;
 inline constexpr float kGuardBandPixels = 4000.f;

@@ -25,7 +25,7 @@
 // a triangle visits then lie inside it). Each: value = a*px + b*py + c, covered if >= 0.
 inline constexpr int kRasterEdges = 5;
 
-// 0, 1, 2, ... in lanes (the lanes' pair columns when the raster classifies a row's pairs).
+// 0, 1, 2, ... in lanes (the lanes' unit columns when the raster classifies a row's units).
 alignas(64) inline constexpr int32_t kLaneIndex[limits::kMaxLanes] = {0, 1, 2,  3,  4,  5,  6,  7,
                                                                       8, 9, 10, 11, 12, 13, 14, 15};
 
@@ -177,7 +177,7 @@ template <class L> bool DepthBounds::hides(const TriSetup& t, const TileJob& til
 // computed); write(step, mask, bits) then stores what the triangle leaves on the lanes that
 // pass. Returns the fragments written.
 template <class L, bool DepthTest, bool Full, class Cover, class Write, int steps>
-inline uint64_t visiblePair(float* depth, const typename L::F (&depthRow)[steps],
+inline uint64_t visibleUnit(float* depth, const typename L::F (&depthRow)[steps],
                             const typename L::F (&fx)[steps], const Plane& depthPlane,
                             const Cover& cover, const Write& write) {
     using F = typename L::F;
@@ -365,51 +365,49 @@ uint64_t drawTriangle(const TriSetup& t, uint32_t index, const TileJob& tile, Vi
                 edgeAt[e][step] = I(rowAt[e] + a[e] * (first * UW)) + laneOffset[e][step];
         }
         for (int bit = first; bit <= last; ++bit) {
-            if (reached >> bit & 1u) {
-                // The unit's place in the tile's pair-major buffers.
-                const int x = (ux0 + bit) * UW;
-                const int pair = r * limits::kPairsPerTileRow + x / limits::kPairW;
-                const int unitLane = x % limits::kPairW / limits::kStampW * limits::kStampSize;
-                float* depth = tile.depth + pair * limits::kPairSize + unitLane;
-                uint16_t& pairWritten = vis.written[pair];
-                F fx[steps];
-                for (int step = 0; step < steps; ++step) fx[step] = columnAt[step] - refX;
-                // What a passing fragment leaves: a Phong one its triangle in the visibility
-                // buffer, for the fragment stage; a Color one its interpolated color, at once
-                // (no fragment stage: the pixel is not pending).
-                const auto write = [&](int step, typename L::M mask, unsigned bits) {
-                    const int lane = unitLane + step * W;
-                    if constexpr (Mode == FragMode::Phong) {
-                        float* id = vis.id + pair * limits::kPairSize + lane;
-                        L::store(id, L::select(mask, tag, L::load(id)));
-                        pairWritten = uint16_t(pairWritten | (bits << lane));
-                    } else {
-                        // Perspective-correct barycentrics, as the fragment stage takes them.
-                        const F invW = reciprocal<L>(planeAt<L>(t.rw, rwRow[step], fx[step]));
-                        const F b1 = planeAt<L>(t.q1, q1Row[step], fx[step]) * invW;
-                        const F b2 = planeAt<L>(t.q2, q2Row[step], fx[step]) * invW;
-                        const auto value = [&](int k) {
-                            return L::madd(b2, vd2[k], L::madd(b1, vd1[k], vv0[k]));
-                        };
-                        storeColor<L, Format>(
-                            tile.color + size_t(pair) * colorFloatsPerPair(Format), lane, mask,
-                            value(kR), value(kG), value(kB), value(kA));
-                        pairWritten = uint16_t(pairWritten & ~(bits << lane));
-                    }
-                };
-                if (full >> bit & 1u) {
-                    const auto all = [](int) { return true; };
-                    written +=
-                        visiblePair<L, DepthTest, true>(depth, depthRow, fx, t.depth, all, write);
+            // Every unit of [first, last] is reached (contiguous, above).
+            // The unit's place in the tile's pair-major buffers.
+            const int x = (ux0 + bit) * UW;
+            const int pair = r * limits::kPairsPerTileRow + x / limits::kPairW;
+            const int unitLane = x % limits::kPairW / limits::kStampW * limits::kStampSize;
+            float* depth = tile.depth + pair * limits::kPairSize + unitLane;
+            uint16_t& pairWritten = vis.written[pair];
+            F fx[steps];
+            for (int step = 0; step < steps; ++step) fx[step] = columnAt[step] - refX;
+            // What a passing fragment leaves: a Phong one its triangle in the visibility
+            // buffer, for the fragment stage; a Color one its interpolated color, at once
+            // (no fragment stage: the pixel is not pending).
+            const auto write = [&](int step, typename L::M mask, unsigned bits) {
+                const int lane = unitLane + step * W;
+                if constexpr (Mode == FragMode::Phong) {
+                    float* id = vis.id + pair * limits::kPairSize + lane;
+                    L::store(id, L::select(mask, tag, L::load(id)));
+                    pairWritten = uint16_t(pairWritten | (bits << lane));
                 } else {
-                    const auto cover = [&](int step) {
-                        I edge = edgeAt[0][step];
-                        for (int e = 1; e < Edges; ++e) edge = edge | edgeAt[e][step];
-                        return L::nonNegative(edge);
+                    // Perspective-correct barycentrics, as the fragment stage takes them.
+                    const F invW = reciprocal<L>(planeAt<L>(t.rw, rwRow[step], fx[step]));
+                    const F b1 = planeAt<L>(t.q1, q1Row[step], fx[step]) * invW;
+                    const F b2 = planeAt<L>(t.q2, q2Row[step], fx[step]) * invW;
+                    const auto value = [&](int k) {
+                        return L::madd(b2, vd2[k], L::madd(b1, vd1[k], vv0[k]));
                     };
-                    written += visiblePair<L, DepthTest, false>(depth, depthRow, fx, t.depth, cover,
-                                                                write);
+                    storeColor<L, Format>(tile.color + size_t(pair) * colorFloatsPerPair(Format),
+                                          lane, mask, value(kR), value(kG), value(kB), value(kA));
+                    pairWritten = uint16_t(pairWritten & ~(bits << lane));
                 }
+            };
+            if (full >> bit & 1u) {
+                const auto all = [](int) { return true; };
+                written +=
+                    visibleUnit<L, DepthTest, true>(depth, depthRow, fx, t.depth, all, write);
+            } else {
+                const auto cover = [&](int step) {
+                    I edge = edgeAt[0][step];
+                    for (int e = 1; e < Edges; ++e) edge = edge | edgeAt[e][step];
+                    return L::nonNegative(edge);
+                };
+                written +=
+                    visibleUnit<L, DepthTest, false>(depth, depthRow, fx, t.depth, cover, write);
             }
             for (int step = 0; step < steps; ++step) {
                 for (int e = 0; e < Edges; ++e) edgeAt[e][step] = edgeAt[e][step] + stride[e];

@@ -36,11 +36,9 @@ template <class L> void resolveKernel(const ResolveJob& j) {
         forEachPairPixel(j, put);
     } else if (j.format == ColorFormat::Rgba8) {
         // The clear color's word, as the tile kernel stores it.
-        uint32_t clear = 0;
-        if (j.lazy) {
-            using Sc = Scalar;
-            for (int c = 0; c < 4; ++c) clear |= uint32_t(unorm8<Sc>(j.clear[c])) << (8 * c);
-        }
+        const uint32_t clear =
+            j.lazy ? uint32_t(rgba8Word<Scalar>(j.clear[0], j.clear[1], j.clear[2], j.clear[3]))
+                   : 0u;
         const auto put = [&](int pair, int lane, int x, int y) {
             uint32_t w = clear;
             if (!j.lazy) __builtin_memcpy(&w, j.planes + pair * n + lane, 4);

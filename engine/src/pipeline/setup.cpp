@@ -117,16 +117,17 @@ size_t runSetup(const Kernels& kernels, SetupJob job, size_t first, size_t count
 // Triangle t, which has a corner outside a clip plane (or a NaN): culled when all its corners are
 // outside one plane, else clipped (Sutherland–Hodgman against every plane some corner is outside
 // of) and its polygon set up by the kernels, as a fan.
-void clipAndSetUp(const Kernels& kernels, const float* const* vertexOut, const uint32_t* indices,
-                  size_t t, const SetupJob& vertexJob, const ClipPlanes& planes, TriList& out) {
+void clipAndSetUp(const Kernels& kernels, size_t t, const SetupJob& vertexJob,
+                  const ClipPlanes& planes, TriList& out) {
     ClipVertex bufA[kMaxPolygon], bufB[kMaxPolygon];
     ClipVertex* poly = bufA;
     ClipVertex* next = bufB;
     unsigned outside[3] = {0, 0, 0};
     for (int k = 0; k < 3; ++k) {
+        const uint32_t* indices = vertexJob.indices;
         const size_t vi = indices ? indices[3 * t + k] : 3 * t + k;
-        for (int c = 0; c < 4; ++c) poly[k].p[c] = vertexOut[kOutCx + c][vi];
-        for (int c = 0; c < kVaryings; ++c) poly[k].v[c] = vertexOut[kOutVaryings + c][vi];
+        for (int c = 0; c < 4; ++c) poly[k].p[c] = vertexJob.clip[c][vi];
+        for (int c = 0; c < kVaryings; ++c) poly[k].v[c] = vertexJob.varyings[c][vi];
         for (int plane = 0; plane < kClipPlanes; ++plane)
             if (!(planes.distance(poly[k], plane) >= 0)) outside[k] |= 1u << plane;
     }
@@ -225,7 +226,7 @@ void setupTriangles(const Kernels& kernels, const float* const* vertexOut, const
         const size_t chunk = std::min(kChunk, end - t),
                      done = runSetup(kernels, job, t, chunk, out);
         t += done;
-        if (done < chunk) clipAndSetUp(kernels, vertexOut, indices, t++, job, planes, out);
+        if (done < chunk) clipAndSetUp(kernels, t++, job, planes, out);
     }
 }
 

@@ -230,7 +230,7 @@ inline void shadeFragment(const ShadeParams& sp, typename L::F nx, typename L::F
 }
 
 // A fragment's lit r, g, b and its alpha from its varyings, field(k) for each Varying k (read
-// in this order): the tile kernel's in-place lighting of whole stamps, at every width.
+// in this order): the fragment stage's lighting of whole steps, at every width.
 template <class L, bool Perspective, class Field>
 inline void shadeVaryings(const ShadeParams& sp, const Field& field, typename L::F& r,
                           typename L::F& g, typename L::F& b, typename L::F& a) {

@@ -1,6 +1,7 @@
 // tile.inl — one tile's pass (included by kernels_<isa>.cpp, inside gz::GZ_ISA, after
 // raster.inl and fragment.inl): its lazy planes filled, its triangles rasterized in submission
-// order into its depth and visibility buffer, then every pixel written shaded once.
+// order into its depth and visibility buffer (Color fragments written as they pass the depth
+// test), then each visible Phong pixel shaded once.
 //
 // Consumes: a TileJob (raster.h). Produces: the tile's depth and colors, and FragmentCounts.
 
@@ -22,8 +23,7 @@ template <class L, ColorFormat Format> void fillLazyPlanes(const TileJob& tile) 
                     L::store(p + ch * limits::kPairSize + lane, F(c[ch]));
         }
     } else {
-        const I word = unorm8<L>(F(c[0])) | L::shiftLeft(unorm8<L>(F(c[1])), 8) |
-                       L::shiftLeft(unorm8<L>(F(c[2])), 16) | L::shiftLeft(unorm8<L>(F(c[3])), 24);
+        const I word = rgba8Word<L>(F(c[0]), F(c[1]), F(c[2]), F(c[3]));
         for (int i = 0; i < limits::kPixelsPerTile; i += L::size)
             L::store(tile.color + i, L::asFloat(word));
     }
