@@ -153,6 +153,20 @@ inline RefMatrices refMatrices(const std::vector<Transform>& calls) {
     return m;
 }
 
+// A mesh's vertices as the reference takes them: indices expanded.
+inline std::vector<gzref::Vertex> refVertices(const gz::Mesh& m) {
+    const size_t n = m.indices.empty() ? m.vertexCount() : m.indices.size();
+    std::vector<gzref::Vertex> vertices;
+    vertices.reserve(n);
+    for (size_t i = 0; i < n; ++i) {
+        const size_t v = m.indices.empty() ? i : m.indices[i];
+        vertices.push_back({{m.x[v], m.y[v], m.z[v]},
+                            {m.nx[v], m.ny[v], m.nz[v]},
+                            {m.r[v], m.g[v], m.b[v], m.a[v]}});
+    }
+    return vertices;
+}
+
 // Renders with the reference; its matrices are its own (refMatrices), not the engine's.
 inline gzref::Image renderReference(const SceneSpec& s) {
     gzref::Frame f;
@@ -175,42 +189,27 @@ inline gzref::Image renderReference(const SceneSpec& s) {
             r.lights.push_back(
                 {{l.direction.x, l.direction.y, l.direction.z}, {l.color.r, l.color.g, l.color.b}});
         r.material = {d.kA, d.kD, d.kS, d.s};
-        const gz::Mesh& m = d.mesh;
-        const size_t n = m.indices.empty() ? m.vertexCount() : m.indices.size();
-        for (size_t i = 0; i < n; ++i) {
-            const size_t v = m.indices.empty() ? i : m.indices[i];
-            r.vertices.push_back({{m.x[v], m.y[v], m.z[v]},
-                                  {m.nx[v], m.ny[v], m.nz[v]},
-                                  {m.r[v], m.g[v], m.b[v], m.a[v]}});
-        }
+        r.vertices = refVertices(d.mesh);
         f.draws.push_back(std::move(r));
     }
     return gzref::render(f);
 }
 
-// The same format, size and values, bit for bit (floats by their bits: -0 is not 0, a NaN equals
-// itself).
-inline bool sameBits(const gz::Image& a, const gz::Image& b) {
-    if (a.format() != b.format() || a.width() != b.width() || a.height() != b.height())
-        return false;
-    if (a.format() == gz::PixelFormat::Rgba8) return a.bytes() == b.bytes();
-    return std::memcmp(a.data().data(), b.data().data(), a.data().size() * sizeof(float)) == 0;
-}
-
 // How an engine image differs from the reference, both quantized to 8 bits as saved.
 struct Agreement {
     size_t pixels = 0;
+    size_t differ = 0;           // pixels with some channel different
     size_t offByMoreThanOne = 0; // pixels with some channel more than 1/255 away
     size_t offAndNotClose = 0;   // of those, pixels the reference does not mark `close`
     size_t close = 0;            // pixels the reference marks `close`
-    int maxDifference = 0;       // in 1/255 steps, over all pixels
-    double psnr = 0;
+    int maxDifference = 0;       // in 1/255 steps, over all channels
+    double psnr = 0;             // over RGB; 99 when nothing differs
 };
 
-inline Agreement compare(const gz::Image& img, const gzref::Image& ref) {
+// `bytes`: an image as 8-bit RGBA (toRgba8, or a file as stored).
+inline Agreement compareBytes(const std::vector<uint8_t>& bytes, const gzref::Image& ref) {
     Agreement a;
-    a.pixels = size_t(img.width()) * img.height();
-    const std::vector<uint8_t> bytes = img.toRgba8(); // either format
+    a.pixels = size_t(ref.width) * ref.height;
     double sq = 0;
     for (size_t p = 0; p < a.pixels; ++p) {
         int worst = 0;
@@ -221,12 +220,26 @@ inline Agreement compare(const gz::Image& img, const gzref::Image& ref) {
             if (c < 3) sq += double(x - y) * (x - y);
         }
         a.maxDifference = std::max(a.maxDifference, worst);
+        a.differ += worst > 0;
         if (worst > 1) ++a.offByMoreThanOne, a.offAndNotClose += !ref.close[p];
         a.close += ref.close[p];
     }
     const double mse = sq / (3.0 * a.pixels);
     a.psnr = mse == 0 ? 99.0 : 10 * std::log10(255.0 * 255.0 / mse);
     return a;
+}
+
+inline Agreement compare(const gz::Image& img, const gzref::Image& ref) {
+    return compareBytes(img.toRgba8(), ref); // either format
+}
+
+// The same format, size and values, bit for bit (floats by their bits: -0 is not 0, a NaN equals
+// itself).
+inline bool sameBits(const gz::Image& a, const gz::Image& b) {
+    if (a.format() != b.format() || a.width() != b.width() || a.height() != b.height())
+        return false;
+    if (a.format() == gz::PixelFormat::Rgba8) return a.bytes() == b.bytes();
+    return std::memcmp(a.data().data(), b.data().data(), a.data().size() * sizeof(float)) == 0;
 }
 
 // The seed's application (data/seed.scene): image 1 orthographic, image 2 perspective.

@@ -19,6 +19,7 @@
 // however many saves ago. A clear of one buffer alone after draws cannot be told to the
 // reference: it is an error ("unsupported").
 #include "reference/reference.h"
+#include "scenes.h"
 #include "script/script.h"
 
 #include <gz/gz.h>
@@ -272,16 +273,9 @@ class Walker {
 void expand(Scene& scene, uint64_t& primitives) {
     primitives = 0;
     for (PendingDraw& p : scene.draws) {
-        const gz::Mesh& m = *p.mesh;
-        const size_t n = m.indices.empty() ? m.vertexCount() : m.indices.size();
+        p.state.vertices = gztest::refVertices(*p.mesh);
+        const size_t n = p.state.vertices.size();
         primitives += p.state.points ? n : n / 3;
-        p.state.vertices.reserve(n);
-        for (size_t i = 0; i < n; ++i) {
-            const size_t v = m.indices.empty() ? i : m.indices[i];
-            p.state.vertices.push_back({{m.x[v], m.y[v], m.z[v]},
-                                        {m.nx[v], m.ny[v], m.nz[v]},
-                                        {m.r[v], m.g[v], m.b[v], m.a[v]}});
-        }
         scene.frame.draws.push_back(std::move(p.state));
     }
     scene.draws.clear();
@@ -327,35 +321,6 @@ void writeImage(const std::string& path, int width, int height, const std::vecto
         throw Error(path + ": cannot write: " + out->geterror());
 }
 
-struct Agreement {
-    size_t pixels = 0, differ = 0, offByMoreThanOne = 0;
-    size_t offAndNotClose = 0; // of those, pixels the reference does not mark `close`
-    int maxDifference = 0;     // in 1/255 steps, over all channels
-    double psnr = 0;           // over RGB; 99 when nothing differs (tests/scenes.h `compare`)
-};
-
-Agreement compare(const std::vector<uint8_t>& image, const std::vector<uint8_t>& reference,
-                  const std::vector<unsigned char>& close) {
-    Agreement a;
-    a.pixels = reference.size() / 4;
-    double sq = 0;
-    for (size_t p = 0; p < a.pixels; ++p) {
-        int worst = 0;
-        for (int c = 0; c < 4; ++c) {
-            const int d = int(image[p * 4 + c]) - int(reference[p * 4 + c]);
-            worst = std::max(worst, std::abs(d));
-            if (c < 3) sq += double(d) * d;
-        }
-        a.maxDifference = std::max(a.maxDifference, worst);
-        a.differ += worst > 0;
-        a.offByMoreThanOne += worst > 1;
-        a.offAndNotClose += worst > 1 && !close[p];
-    }
-    const double mse = sq / (3.0 * a.pixels);
-    a.psnr = mse == 0 ? 99.0 : 10 * std::log10(255.0 * 255.0 / mse);
-    return a;
-}
-
 int run(int argc, char** argv) {
     const Arguments args = parseArguments(argc, argv);
     const gz::script::Script script = gz::script::load(args.scene);
@@ -382,7 +347,7 @@ int run(int argc, char** argv) {
                 script.file.c_str(), scene.saveLine, args.save, scene.savePath.c_str(), ref.width,
                 ref.height, scene.frame.draws.size(), (unsigned long long)primitives, seconds);
     for (size_t i = 0; i < images.size(); ++i) {
-        const Agreement a = compare(images[i], ref8, ref.close);
+        const gztest::Agreement a = gztest::compareBytes(images[i], ref);
         std::printf("%s: %zu pixels, %zu differ, %zu off by more than 1/255 (%zu not close), max "
                     "%d/255, PSNR %.2f dB\n",
                     args.images[i].c_str(), a.pixels, a.differ, a.offByMoreThanOne,

@@ -20,7 +20,6 @@ void Frame::resize(int width, int height, PixelFormat format) {
     width_ = width;
     height_ = height;
     format_ = format;
-    colorFormat_ = format == PixelFormat::Rgba8 ? ColorFormat::Rgba8 : ColorFormat::Rgba32F;
     tilesX_ = (width + kTileSize - 1) / kTileSize;
     tilesY_ = (height + kTileSize - 1) / kTileSize;
     const size_t tiles = size_t(tilesX_) * size_t(tilesY_);
@@ -46,7 +45,7 @@ FragmentCounts Frame::render(const Kernels& kernels, Bins& bins, tbb::task_arena
                         if (tris.empty()) continue;
                         TileJob job{depth_.data() + tile * kPixelsPerTile,
                                     color_.data() + tile * colorFloatsPerTile(),
-                                    colorFormat_,
+                                    colorFormat(),
                                     int(tile % tilesX_) * kTileSize,
                                     int(tile / tilesX_) * kTileSize,
                                     width_,
@@ -82,8 +81,14 @@ void Frame::clear(bool color, bool depth, const float rgba[4], float depthValue)
 // Tile by tile in parallel (row by row of the image across the tiles took 1.6 times as long on
 // one thread): each tile's rows land in the image at its own place.
 void Frame::resolveInto(const Kernels& kernels, tbb::task_arena& arena, bool depth,
-                        ColorFormat format, const float* planes, size_t floatsPerTile,
-                        unsigned char* out, size_t bytes) const {
+                        unsigned char* out) const {
+    const ColorFormat format = colorFormat();
+    const float* planes = depth ? depth_.data() : color_.data();
+    const size_t floatsPerTile = depth ? size_t(kPixelsPerTile) : colorFloatsPerTile();
+    // Per pixel: a float of depth, or 4 bytes / 4 floats of color.
+    const size_t bytes = depth                          ? sizeof(float)
+                         : format == ColorFormat::Rgba8 ? 4
+                                                        : 4 * sizeof(float);
     const size_t stride = size_t(width_) * bytes;
     arena.execute([&] {
         tbb::parallel_for(size_t(0), tiles(), [&](size_t tile) {
@@ -108,19 +113,15 @@ void Frame::resolveInto(const Kernels& kernels, tbb::task_arena& arena, bool dep
 
 Image Frame::resolve(const Kernels& kernels, tbb::task_arena& arena) const {
     Image img(width_, height_, format_);
-    if (format_ == PixelFormat::Rgba8)
-        resolveInto(kernels, arena, false, colorFormat_, color_.data(), colorFloatsPerTile(),
-                    img.pixel8(0, 0), 4);
-    else
-        resolveInto(kernels, arena, false, colorFormat_, color_.data(), colorFloatsPerTile(),
-                    reinterpret_cast<unsigned char*>(img.pixel(0, 0)), 4 * sizeof(float));
+    resolveInto(kernels, arena, false,
+                format_ == PixelFormat::Rgba8 ? img.pixel8(0, 0)
+                                              : reinterpret_cast<unsigned char*>(img.pixel(0, 0)));
     return img;
 }
 
 std::vector<float> Frame::resolveDepth(const Kernels& kernels, tbb::task_arena& arena) const {
     std::vector<float> d(size_t(width_) * size_t(height_));
-    resolveInto(kernels, arena, true, colorFormat_, depth_.data(), kPixelsPerTile,
-                reinterpret_cast<unsigned char*>(d.data()), sizeof(float));
+    resolveInto(kernels, arena, true, reinterpret_cast<unsigned char*>(d.data()));
     return d;
 }
 

@@ -49,19 +49,22 @@ class Frame {
     std::vector<float> resolveDepth(const Kernels& kernels, tbb::task_arena& arena) const;
 
   private:
-    // Runs kernels.resolve on every tile's plane (color or depth) into `out`, `bytes` per pixel.
-    void resolveInto(const Kernels& kernels, tbb::task_arena& arena, bool depth, ColorFormat format,
-                     const float* planes, size_t floatsPerTile, unsigned char* out,
-                     size_t bytes) const;
+    // Runs kernels.resolve on every tile's plane (depth, or color in the frame's format) into
+    // the linear image at `out`.
+    void resolveInto(const Kernels& kernels, tbb::task_arena& arena, bool depth,
+                     unsigned char* out) const;
     bool lazy(size_t tile, LazyPlane plane) const { return (lazy_[tile] & plane) != 0; }
     size_t tiles() const { return lazy_.size(); }
     size_t colorFloatsPerTile() const {
-        return limits::kPairsPerTile * colorFloatsPerPair(colorFormat_);
+        return limits::kPairsPerTile * colorFloatsPerPair(colorFormat());
+    }
+    // format_, as the kernels name it.
+    ColorFormat colorFormat() const {
+        return format_ == PixelFormat::Rgba8 ? ColorFormat::Rgba8 : ColorFormat::Rgba32F;
     }
 
     int width_ = 0, height_ = 0, tilesX_ = 0, tilesY_ = 0;
     PixelFormat format_ = PixelFormat::Rgba8;
-    ColorFormat colorFormat_ = ColorFormat::Rgba8; // the same, as the kernels name it
     // Default-initialized: resizing writes nothing (a new frame's tiles hold their clear values
     // lazily, so no plane is read before it is written). Tile-major, then pair-major.
     std::vector<float, Uninitialized<float>> depth_, color_;

@@ -233,9 +233,8 @@ uint64_t drawTriangle(const TriSetup& t, uint32_t index, const TileJob& tile, Vi
     constexpr int W = L::size, steps = U::steps, UW = U::w, UH = U::h;
 
     // The units the triangle's bounds touch inside this tile, relative to the tile.
-    const int x0 = int(maxI(t.minX - tile.x0, 0)), y0 = int(maxI(t.minY - tile.y0, 0));
-    const int x1 = int(minI(t.maxX - tile.x0, limits::kTileSize - 1));
-    const int y1 = int(minI(t.maxY - tile.y0, limits::kTileSize - 1));
+    int x0, y0, x1, y1;
+    DepthBounds::box(t, tile, x0, y0, x1, y1);
     if (x0 > x1 || y0 > y1) return 0;
     const int ux0 = x0 / UW, ux1 = x1 / UW, uy0 = y0 / UH, uy1 = y1 / UH;
     const int ox = ux0 * UW, oy = uy0 * UH; // the region's first pixel
