@@ -16,14 +16,13 @@
 // one triangle is lit in place; one split between triangles has its lanes packed into a
 // FragmentQueue, lit on full vectors there and spread back.
 
-// Varying k at barycentrics (b1, b2): v0 + b1 (v1 - v0) + b2 (v2 - v0), the same operations
-// wherever a fragment's varyings are interpolated.
+// Varying k of triangle t at barycentrics (b1, b2) (raster.inl interpolate).
 template <class L>
 inline typename L::F interpolate(const TriSetup& t, int k, typename L::F b1, typename L::F b2) {
     using F = typename L::F;
     const float* v = t.varyings;
     const int n = t.varyingCount;
-    return L::madd(b2, F(v[2 * n + k]), L::madd(b1, F(v[n + k]), F(v[k])));
+    return interpolate<L>(F(v[k]), F(v[n + k]), F(v[2 * n + k]), b1, b2);
 }
 
 // Phong fragments between their varyings and the lighting: the pending lanes of a step that
@@ -113,11 +112,10 @@ uint64_t shadeVisible(const TileJob& tile, const Visibility& vis) {
                 left &= ~bits;
                 const TriSetup& t = *tile.tris[index];
                 const DrawStateK& ds = tile.states[t.state];
-                // Perspective-correct barycentrics: lambda_i/w_i and 1/w are affine on screen.
                 const F fx = column - F(t.refX), fy = row - F(t.refY);
-                const F invW = reciprocal<L>(planeAt<L>(t.rw, planeRow<L>(t.rw, fy), fx));
-                const F b1 = planeAt<L>(t.q1, planeRow<L>(t.q1, fy), fx) * invW;
-                const F b2 = planeAt<L>(t.q2, planeRow<L>(t.q2, fy), fx) * invW;
+                F b1, b2;
+                barycentrics<L>(t, planeRow<L>(t.rw, fy), planeRow<L>(t.q1, fy),
+                                planeRow<L>(t.q2, fy), fx, b1, b2);
                 const auto field = [&](int k) { return interpolate<L>(t, k, b1, b2); };
                 lit += unsigned(__builtin_popcount(bits));
                 if (bits == stepLanes) { // the whole step: lit in place

@@ -46,6 +46,27 @@ inline typename L::F planeAt(const Plane& p, typename L::F row, typename L::F fx
     return L::madd(F(p.dx), fx, row);
 }
 
+// The perspective-correct barycentrics (b1, b2) at fx, from the rows' parts of the 1/w and
+// lambda_i/w_i planes (affine on screen): the raster's (Color) and the fragment stage's (Phong)
+// are these operations.
+template <class L>
+inline void barycentrics(const TriSetup& t, typename L::F rwRow, typename L::F q1Row,
+                         typename L::F q2Row, typename L::F fx, typename L::F& b1,
+                         typename L::F& b2) {
+    using F = typename L::F;
+    const F invW = reciprocal<L>(planeAt<L>(t.rw, rwRow, fx));
+    b1 = planeAt<L>(t.q1, q1Row, fx) * invW;
+    b2 = planeAt<L>(t.q2, q2Row, fx) * invW;
+}
+
+// A varying at barycentrics (b1, b2) from its v0 and differences d1 = v1 - v0, d2 = v2 - v0:
+// v0 + b1 d1 + b2 d2, the same operations wherever a fragment's varyings are interpolated.
+template <class L>
+inline typename L::F interpolate(typename L::F v0, typename L::F d1, typename L::F d2,
+                                 typename L::F b1, typename L::F b2) {
+    return L::madd(b2, d2, L::madd(b1, d1, v0));
+}
+
 // The visibility buffer of one tile pass: which triangle each pixel shows, and which pixels the
 // pass wrote (only those ids are read).
 struct Visibility {
@@ -383,12 +404,10 @@ uint64_t drawTriangle(const TriSetup& t, uint32_t index, const TileJob& tile, Vi
                     L::store(id, L::select(mask, tag, L::load(id)));
                     pairWritten = uint16_t(pairWritten | (bits << lane));
                 } else {
-                    // Perspective-correct barycentrics, as the fragment stage takes them.
-                    const F invW = reciprocal<L>(planeAt<L>(t.rw, rwRow[step], fx[step]));
-                    const F b1 = planeAt<L>(t.q1, q1Row[step], fx[step]) * invW;
-                    const F b2 = planeAt<L>(t.q2, q2Row[step], fx[step]) * invW;
+                    F b1, b2;
+                    barycentrics<L>(t, rwRow[step], q1Row[step], q2Row[step], fx[step], b1, b2);
                     const auto value = [&](int k) {
-                        return L::madd(b2, vd2[k], L::madd(b1, vd1[k], vv0[k]));
+                        return interpolate<L>(vv0[k], vd1[k], vd2[k], b1, b2);
                     };
                     storeColor<L, Format>(tile.color + size_t(pair) * colorFloatsPerPair(Format),
                                           lane, mask, value(kR), value(kG), value(kB), value(kA));
