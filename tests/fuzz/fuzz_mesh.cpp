@@ -105,7 +105,11 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
                  std::to_string(mesh.triangleCount()) + " triangles, " +
                  std::to_string(mesh.pointCount()) + " points");
     for (const gz::io::ImportWarning& w : warnings) gzfuzz::note("warning: " + w.text());
-    if (mesh.triangleCount() == 0 && mesh.pointCount() == 0)
+    // An imported file that leaves nothing to draw is an error; the seed format's count of 0
+    // is an empty mesh (tests/tris_test.cpp Tris.ZeroTrianglesIsAnEmptyMesh).
+    const bool seedFormat = path.ends_with(".tris");
+    if (mesh.triangleCount() == 0 && mesh.pointCount() == 0 &&
+        !(seedFormat && mesh.vertexCount() == 0))
         gzfuzz::bug("a loaded mesh of neither triangles nor points");
     const std::string error = gzfuzz::checkBackendsAgree(
         [&](gz::Gz& gz, gzfuzz::Outcome& out) { gzfuzz::renderMesh(gz, mesh, out); });
