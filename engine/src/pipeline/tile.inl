@@ -31,15 +31,31 @@ template <class L, ColorFormat Format> void fillLazyPlanes(const TileJob& tile) 
 
 template <class L, ColorFormat Format> FragmentCounts renderTileFormat(const TileJob& tile) {
     // A tile's triangles are a sparse, ascending subset of the frame's: each one's record (two
-    // cache lines) would be a miss to memory where small triangles are many, so the records a
-    // few triangles ahead are fetched while this one is drawn.
-    constexpr size_t kAhead = 4;
-    const auto prefetch = [&](size_t i) {
+    // cache lines) and its varyings (apart) would be misses to memory where small triangles are
+    // many. So the records kAhead triangles ahead are fetched while this one is drawn, and the
+    // varyings of those kVaryingsAhead ahead, whose records have arrived by then (their pointer
+    // is in the record). (The helpers are inlined by force: GCC 12 judges a function that only
+    // prefetches free of effects and drops the calls it does not inline early.)
+    constexpr size_t kAhead = 6, kVaryingsAhead = 3;
+    const auto prefetch = [&](size_t i) __attribute__((always_inline)) {
         const char* p = reinterpret_cast<const char*>(tile.tris[i]);
         __builtin_prefetch(p);
         __builtin_prefetch(p + 64);
     };
+    // The cache lines a record's varyings touch (at most 3: the first, the next and the last,
+    // which may repeat one), unless the record follows the one before in memory: the hardware's
+    // prefetcher has them then (a mesh's triangles in order), and reading the record's pointer
+    // early costs more than it saves.
+    const auto prefetchVaryings = [&](size_t i) __attribute__((always_inline)) {
+        const TriSetup* t = tile.tris[i];
+        if (i > 0 && t == tile.tris[i - 1] + 1) return;
+        const char* first = reinterpret_cast<const char*>(t->varyings);
+        __builtin_prefetch(first);
+        __builtin_prefetch(first + 64);
+        __builtin_prefetch(reinterpret_cast<const char*>(t->varyings + 3 * t->varyingCount) - 1);
+    };
     for (size_t i = 0; i < kAhead && i < tile.count; ++i) prefetch(i);
+    for (size_t i = 0; i < kVaryingsAhead && i < tile.count; ++i) prefetchVaryings(i);
     if (tile.lazy) fillLazyPlanes<L, Format>(tile);
     // The visibility buffer: its ids are read only where `written` says so.
     Visibility vis;
@@ -49,6 +65,7 @@ template <class L, ColorFormat Format> FragmentCounts renderTileFormat(const Til
     const bool borders = tile.frameW % limits::kPairW != 0 || tile.frameH % limits::kPairH != 0;
     for (size_t i = 0; i < tile.count; ++i) {
         if (i + kAhead < tile.count) prefetch(i + kAhead);
+        if (i + kVaryingsAhead < tile.count) prefetchVaryings(i + kVaryingsAhead);
         const TriSetup& t = *tile.tris[i];
         const DrawStateK& ds = tile.states[t.state];
         // Triangles whose box (in the frame) is smaller than a block cost less to draw than to
