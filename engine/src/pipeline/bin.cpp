@@ -8,9 +8,9 @@ namespace gz {
 using limits::kTileOrder;
 
 void Bins::resize(int tilesX, int tilesY) {
-    release();
+    release(); // empties every bin; their capacity stays for the next frame's lists
     tilesX_ = tilesX;
-    bins_.assign(size_t(tilesX) * size_t(tilesY), {});
+    bins_.resize(size_t(tilesX) * size_t(tilesY));
 }
 
 void Bins::release() {

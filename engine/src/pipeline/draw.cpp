@@ -118,9 +118,9 @@ void DrawDriver::runSetup(Primitive primitive, const float* const* vo, const uin
     if (setupParts_.size() < blocks) setupParts_.resize(blocks), setupBins_.resize(blocks);
     arena_.execute([&] {
         tbb::parallel_for(size_t(0), blocks, [&](size_t b) {
-            setupParts_[b].clear(target.varyings);
             const size_t begin = first + b * kBlock;
             const size_t triangles = std::min(kBlock, first + count - begin);
+            setupParts_[b].clear(target.varyings, triangles);
             if (unindexed) {
                 ThreadBuffers& buffers = thisThread();
                 VertexJob j = *unindexed;

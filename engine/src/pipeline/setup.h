@@ -77,10 +77,14 @@ struct TriList {
     const TriSetup& operator[](size_t i) const { return records[i]; }
     const TriSetup* begin() const { return records.data(); }
     const TriSetup* end() const { return records.data() + records.size(); }
-    void clear(int count) {
+    // Empties the part for records of `count` varyings per corner, with room for `reserve`
+    // records (a part that grew by doubling would copy what it held at every step).
+    void clear(int count, size_t reserve = 0) {
         records.clear();
         varyings.clear();
         varyingCount = count;
+        records.reserve(reserve);
+        varyings.reserve(reserve * 3 * size_t(count));
     }
     // Room for one more record and its varyings; returns the varyings (3 * varyingCount).
     float* append(const TriSetup& t) {
