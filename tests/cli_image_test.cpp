@@ -6,6 +6,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cstdint>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -28,6 +29,20 @@ using gzcli::kFrame;
 using gzcli::kTriangle;
 
 const std::vector<std::string> kBuiltin = {"a.png", "a.bmp", "a.tga", "a.jpg", "a.ppm"};
+
+// An EXR file's bytes with its capture date blanked: OpenImageIO writes the time of the save
+// (`capDate`, to the second) into the header, so two saves of one image differ when a second
+// boundary falls between them.
+std::string withoutCapDate(std::string exr) {
+    const std::string name("capDate\0string\0", 15);
+    const size_t at = exr.find(name);
+    if (at == std::string::npos || at + name.size() + 4 > exr.size()) return exr;
+    const size_t value = at + name.size() + 4;
+    uint32_t size = 0;
+    for (int i = 3; i >= 0; --i) size = size << 8 | uint8_t(exr[at + name.size() + size_t(i)]);
+    for (size_t i = value; i < value + size && i < exr.size(); ++i) exr[i] = '\0';
+    return exr;
+}
 
 class CliImages : public ::testing::Test {
   protected:
@@ -106,10 +121,12 @@ TEST_F(CliImages, EightBitFilesAreTheSameFromEitherFrameFormat) {
         EXPECT_TRUE(readAll(dir_ / ("f1" + name)) == plain) << name << ": RGBA8 named or not";
         EXPECT_TRUE(readAll(dir_ / ("f2" + name)) == plain) << name << ": RGBA32F";
     }
-    const std::string exr8 = readAll(dir_ / "f0a.exr");
+    const std::string exr8 = withoutCapDate(readAll(dir_ / "f0a.exr"));
     EXPECT_GT(exr8.size(), 0u);
-    EXPECT_TRUE(readAll(dir_ / "f1a.exr") == exr8);
-    EXPECT_FALSE(readAll(dir_ / "f2a.exr") == exr8) << "the RGBA32F frame's EXR keeps 1.5 and -1";
+    EXPECT_NE(exr8, readAll(dir_ / "f0a.exr")) << "the capture date is found and blanked";
+    EXPECT_TRUE(withoutCapDate(readAll(dir_ / "f1a.exr")) == exr8);
+    EXPECT_FALSE(withoutCapDate(readAll(dir_ / "f2a.exr")) == exr8)
+        << "the RGBA32F frame's EXR keeps 1.5 and -1";
 }
 
 TEST_F(CliImages, TheEnvironmentVariableNamesTheModule) {
