@@ -17,18 +17,25 @@ inline typename L::I rgba8Word(typename L::F r, typename L::F g, typename L::F b
            L::shiftLeft(unorm8<L>(a), 24);
 }
 
+// Stores RGBA8 words (rgba8Word) in lanes `mask` of an RGBA8 pair's step at `lane`.
+template <class L>
+inline void storeRgba8(float* pairColor, int lane, typename L::M mask, typename L::I word) {
+    float* p = pairColor + lane;
+    L::store(p, L::select(mask, L::asFloat(word), L::load(p)));
+}
+
 // Stores the colors of lanes `mask` of a pair's step at `lane` in the frame's format (raster.h).
 template <class L, ColorFormat Format>
 inline void storeColor(float* pairColor, int lane, typename L::M mask, typename L::F r,
                        typename L::F g, typename L::F b, typename L::F a) {
-    float* p = pairColor + lane;
     if constexpr (Format == ColorFormat::Rgba32F) {
+        float* p = pairColor + lane;
         constexpr int n = limits::kPairSize;
         L::store(p, L::select(mask, r, L::load(p)));
         L::store(p + n, L::select(mask, g, L::load(p + n)));
         L::store(p + 2 * n, L::select(mask, b, L::load(p + 2 * n)));
         L::store(p + 3 * n, L::select(mask, a, L::load(p + 3 * n)));
     } else {
-        L::store(p, L::select(mask, L::asFloat(rgba8Word<L>(r, g, b, a)), L::load(p)));
+        storeRgba8<L>(pairColor, lane, mask, rgba8Word<L>(r, g, b, a));
     }
 }

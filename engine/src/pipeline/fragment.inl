@@ -43,7 +43,8 @@ template <class L> struct FragmentQueue {
     int fragments = 0, steps = 0;
 };
 
-// Lights the queued fragments and spreads them back to their pairs.
+// Lights the queued fragments and spreads them back to their pairs (an RGBA8 frame's words are
+// packed on the full vectors, so each step takes one vector back rather than four).
 template <class L, ColorFormat Format, bool Perspective> void lightQueued(FragmentQueue<L>& q) {
     using F = typename L::F;
     if (q.steps == 0) return;
@@ -57,16 +58,25 @@ template <class L, ColorFormat Format, bool Perspective> void lightQueued(Fragme
         F r = L::load(q.v[kR] + i), g = L::load(q.v[kG] + i), b = L::load(q.v[kB] + i);
         shadeFragment<L, Perspective>(sp, L::load(q.v[kNx] + i), L::load(q.v[kNy] + i),
                                       L::load(q.v[kNz] + i), ex, ey, ez, r, g, b);
-        L::store(q.v[kR] + i, r);
-        L::store(q.v[kG] + i, g);
-        L::store(q.v[kB] + i, b);
+        if constexpr (Format == ColorFormat::Rgba8) { // packed here, on full vectors, into kR
+            const F a = L::load(q.v[kA] + i);
+            L::store(q.v[kR] + i, L::asFloat(rgba8Word<L>(r, g, b, a)));
+        } else {
+            L::store(q.v[kR] + i, r);
+            L::store(q.v[kG] + i, g);
+            L::store(q.v[kB] + i, b);
+        }
     }
     for (int step = 0, at = 0; step < q.steps; ++step) {
         const unsigned bits = q.bits[step];
         const auto spread = L::expanding(bits);
         const auto value = [&](int k) { return L::permute(L::loadu(q.v[k] + at), spread); };
-        storeColor<L, Format>(q.color[step], q.lane[step], L::fromBits(bits), value(kR), value(kG),
-                              value(kB), value(kA));
+        const auto mask = L::fromBits(bits);
+        if constexpr (Format == ColorFormat::Rgba8)
+            storeRgba8<L>(q.color[step], q.lane[step], mask, L::asInt(value(kR)));
+        else
+            storeColor<L, Format>(q.color[step], q.lane[step], mask, value(kR), value(kG),
+                                  value(kB), value(kA));
         at += __builtin_popcount(bits);
     }
     q.fragments = 0;
