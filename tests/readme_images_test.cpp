@@ -8,8 +8,8 @@
 // 8-bit value by one: there every channel must be within one step, on at most 0.1% of the
 // pixels (measured: the baseline differs on 2 and 1 pixels of the perspective images, avx512
 // on none).
-#include "script/script.h"
 #include "io/tris.h"
+#include "script/script.h"
 
 #include <gz/gz.h>
 #include <gz/mesh.h>

@@ -107,8 +107,7 @@ Cli parseArgs(int argc, char** argv) {
                                 gz::Isa::Avx2x16})
                 if (value == gz::isaName(isa)) cli.isa = isa, known = true;
             if (!known) throw UsageError("--isa expects auto, avx512, avx2, avx2x16 or baseline");
-        }
-        else
+        } else
             throw UsageError("unknown option '" + arg + "'");
     }
     if (!cli.help && cli.script.empty()) throw UsageError("a script expected");
@@ -884,8 +883,8 @@ int run(const Cli& cli) {
                       "\"gz_ms_median\":%.4f,\"llvmpipe_ms_best\":%.4f,\"llvmpipe_ms_median\":%.4f,"
                       "\"llvmpipe_cores_busy\":%.3f,\"speedup\":%.4f,\"psnr_db\":%s}",
                       l.width, l.height, (unsigned long long)g.report.triangles, cli.repeat,
-                      gzRun.threads, gzRun.isa.c_str(), lpThreads, g.report.msBest, g.report.msMedian, l.msBest,
-                      l.msMedian, l.coresBusy, speedup, psnrJson);
+                      gzRun.threads, gzRun.isa.c_str(), lpThreads, g.report.msBest,
+                      g.report.msMedian, l.msBest, l.msMedian, l.coresBusy, speedup, psnrJson);
         json.push_back("{\"peer\":\"llvmpipe\",\"image\":" + gz::jsonString(names[i]) + fields);
 
         if (!cli.outDir.empty()) {
