@@ -218,9 +218,10 @@ void setupTriangles(const Kernels& kernels, const float* const* vertexOut, const
                     size_t first, size_t count, const SetupTarget& target, TriList& out) {
     const ClipPlanes planes = clipPlanes(target);
     const SetupJob job = vertexJob(vertexOut, indices, target, planes);
-    // A chunk at a time, so that the list's capacity stays near the records it keeps when many
-    // triangles are culled. The kernel stops before a triangle with a corner outside a clip
-    // plane, which is clipped or culled here.
+    // A chunk at a time, so that a list nobody reserved (the draw driver reserves its parts,
+    // TriList::clear) grows near the records it keeps when many triangles are culled. The
+    // kernel stops before a triangle with a corner outside a clip plane, which is clipped or
+    // culled here.
     constexpr size_t kChunk = 256;
     for (size_t t = first, end = first + count; t < end;) {
         const size_t chunk = std::min(kChunk, end - t),
