@@ -16,13 +16,30 @@
 // floats that is float arithmetic, and the same bits as in double: the difference of two floats
 // whose exponents are at most 28 apart is exact in double (53 bits), and one further apart
 // rounds to the larger operand either way. `out` holds v0[n], d1[n], d2[n].
-template <class T>
-inline void setupVaryings(float* out, int n, const T* const* plane, const size_t (&v)[3]) {
+// N > 0: for N varyings, a constant (the loop unrolled); 0: for n.
+template <int N, class T>
+inline void setupVaryings(float* out, int count, const T* const* plane, const size_t (&v)[3]) {
+    const int n = N > 0 ? N : count;
     for (int k = 0; k < n; ++k) {
         const T c0 = plane[k][v[0]];
         out[k] = float(c0);
         out[n + k] = float(plane[k][v[1]] - c0);
         out[2 * n + k] = float(plane[k][v[2]] - c0);
+    }
+}
+// The counts the draw modes keep (raster.h varyingsFor) as constants: sphere_500k's frame
+// (avx512, one thread) 53.1 -> 51.2 ms, the whole run 1% fewer instructions.
+template <class T>
+inline void setupVaryings(float* out, int n, const T* const* plane, const size_t (&v)[3]) {
+    switch (n) {
+    case kNx:
+        return setupVaryings<kNx>(out, n, plane, v);
+    case kEx:
+        return setupVaryings<kEx>(out, n, plane, v);
+    case kVaryings:
+        return setupVaryings<kVaryings>(out, n, plane, v);
+    default:
+        return setupVaryings<0>(out, n, plane, v);
     }
 }
 
