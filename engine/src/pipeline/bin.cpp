@@ -39,20 +39,56 @@ uint32_t Bins::addState(const DrawStateK& state, const std::vector<LightK>& ligh
 
 void Bins::binPart(TriList& part, PartBins& bins) const {
     part.link();
-    // A counting sort by tile: count each tile's entries, then place them in order.
+    // A counting sort by tile: count each tile's entries, then place them in order. Most
+    // triangles lie in one tile: the counting pass notes it (`single`), so the placing pass
+    // reads no record for them.
     const size_t tiles = bins_.size();
     bins.start.assign(tiles + 1, 0);
+    bins.single.resize(part.size());
+    constexpr uint32_t kSeveral = ~uint32_t(0);
     const auto forTiles = [&](const TriSetup& t, auto&& f) {
         for (int ty = t.minY >> kTileOrder; ty <= t.maxY >> kTileOrder; ++ty)
             for (int tx = t.minX >> kTileOrder; tx <= t.maxX >> kTileOrder; ++tx)
                 f(size_t(ty) * tilesX_ + tx);
     };
-    for (const TriSetup& t : part) forTiles(t, [&](size_t tile) { ++bins.start[tile + 1]; });
+    for (size_t i = 0; i < part.size(); ++i) {
+        const TriSetup& t = part[i];
+        const int tx = t.minX >> kTileOrder, ty = t.minY >> kTileOrder;
+        if (tx == t.maxX >> kTileOrder && ty == t.maxY >> kTileOrder) {
+            const size_t tile = size_t(ty) * tilesX_ + tx;
+            bins.single[i] = uint32_t(tile);
+            ++bins.start[tile + 1];
+        } else {
+            bins.single[i] = kSeveral;
+            forTiles(t, [&](size_t tile) { ++bins.start[tile + 1]; });
+        }
+    }
     for (size_t tile = 0; tile < tiles; ++tile) bins.start[tile + 1] += bins.start[tile];
     bins.index.resize(bins.start[tiles]);
-    std::vector<uint32_t> next(bins.start.begin(), bins.start.end() - 1);
-    for (size_t i = 0; i < part.size(); ++i)
-        forTiles(part[i], [&](size_t tile) { bins.index[next[tile]++] = uint32_t(i); });
+    bins.next.assign(bins.start.begin(), bins.start.end() - 1);
+    uint32_t* const next = bins.next.data();
+    for (size_t i = 0; i < part.size(); ++i) {
+        if (const uint32_t tile = bins.single[i]; tile != kSeveral)
+            bins.index[next[tile]++] = uint32_t(i);
+        else
+            forTiles(part[i], [&](size_t t) { bins.index[next[t]++] = uint32_t(i); });
+    }
+}
+
+// The parts' entries of one tile after its own, sized once (growing by one entry at a time
+// was 3% of a frame of small triangles' instructions).
+void Bins::appendTile(size_t tile, const TriList* parts, const PartBins* bins, size_t count) {
+    std::vector<const TriSetup*>& list = bins_[tile];
+    size_t size = list.size();
+    for (size_t p = 0; p < count; ++p) size += bins[p].start[tile + 1] - bins[p].start[tile];
+    if (size == list.size()) return;
+    size_t at = list.size();
+    list.resize(size);
+    for (size_t p = 0; p < count; ++p) {
+        const TriSetup* const records = parts[p].begin();
+        for (uint32_t k = bins[p].start[tile]; k < bins[p].start[tile + 1]; ++k)
+            list[at++] = records + bins[p].index[k];
+    }
 }
 
 void Bins::append(TriList* parts, const PartBins* bins, size_t count, tbb::task_arena& arena) {
@@ -62,10 +98,7 @@ void Bins::append(TriList* parts, const PartBins* bins, size_t count, tbb::task_
             tbb::parallel_for(tbb::blocked_range<size_t>(0, bins_.size(), 8),
                               [&](const tbb::blocked_range<size_t>& range) {
                                   for (size_t tile = range.begin(); tile != range.end(); ++tile)
-                                      for (size_t p = 0; p < count; ++p)
-                                          for (uint32_t k = bins[p].start[tile];
-                                               k < bins[p].start[tile + 1]; ++k)
-                                              bins_[tile].push_back(&parts[p][bins[p].index[k]]);
+                                      appendTile(tile, parts, bins, count);
                               });
         });
     } catch (...) {

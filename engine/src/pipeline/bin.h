@@ -21,6 +21,9 @@ class Bins {
     struct PartBins {
         std::vector<uint32_t> start; // per tile, where its entries begin in `index` (and the end)
         std::vector<uint32_t> index; // triangles of the part, by tile, in order
+        // binPart's scratch: per triangle its one tile (or none: several), per tile the next
+        // entry to place.
+        std::vector<uint32_t> single, next;
     };
 
     Bins() = default;
@@ -52,6 +55,8 @@ class Bins {
     void release();
 
   private:
+    void appendTile(size_t tile, const TriList* parts, const PartBins* bins, size_t count);
+
     int tilesX_ = 0;
     // The pending triangles: the setup parts, and per tile the addresses of its triangles in
     // them, in submission order. Rendered parts wait in spare_ for reuse.
