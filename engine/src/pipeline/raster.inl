@@ -241,6 +241,8 @@ template <class L> struct RasterUnit {
     static constexpr int steps = lanes / L::size;
     static constexpr int perRow = limits::kTileSize / w;
     static_assert(lanes % L::size == 0 && perRow <= 32, "whole steps; a row's units in 32 bits");
+    static_assert(h == limits::kPairH && limits::kPairW % w == 0,
+                  "a row of units is a row of pairs, each pair whole units (drawTriangle)");
 };
 
 // Rasterizes triangle t (index `index` in the tile's list) into the tile's depth and
@@ -257,7 +259,9 @@ uint64_t drawTriangle(const TriSetup& t, uint32_t index, const TileJob& tile, Vi
     int x0, y0, x1, y1;
     DepthBounds::box(t, tile, x0, y0, x1, y1);
     if (x0 > x1 || y0 > y1) return 0;
-    const int ux0 = x0 / UW, ux1 = x1 / UW, uy0 = y0 / UH, uy1 = y1 / UH;
+    // (0 <= x0 <= x1 and 0 <= y0 <= y1: unsigned, the divisions are shifts.)
+    const int ux0 = int(unsigned(x0) / UW), ux1 = int(unsigned(x1) / UW);
+    const int uy0 = int(unsigned(y0) / UH), uy1 = int(unsigned(y1) / UH);
     const int ox = ux0 * UW, oy = uy0 * UH; // the region's first pixel
     const int spanX = (ux1 + 1) * UW - 1 - ox, spanY = (uy1 + 1) * UH - 1 - oy;
 
@@ -384,13 +388,16 @@ uint64_t drawTriangle(const TriSetup& t, uint32_t index, const TileJob& tile, Vi
             for (int e = 0; e < Edges; ++e)
                 edgeAt[e][step] = I(rowAt[e] + a[e] * (first * UW)) + laneOffset[e][step];
         }
+        // The row's units follow one another in the tile's pair-major buffers (a pair's two
+        // stamps, then the next pair's), U::lanes values apart.
+        const unsigned rowAtBuffer = unsigned(r) * limits::kPairsPerTileRow * limits::kPairSize;
         for (int bit = first; bit <= last; ++bit) {
             // Every unit of [first, last] is reached (contiguous, above).
             // The unit's place in the tile's pair-major buffers.
-            const int x = (ux0 + bit) * UW;
-            const int pair = r * limits::kPairsPerTileRow + x / limits::kPairW;
-            const int unitLane = x % limits::kPairW / limits::kStampW * limits::kStampSize;
-            float* depth = tile.depth + pair * limits::kPairSize + unitLane;
+            const unsigned at = rowAtBuffer + unsigned(ux0 + bit) * unsigned(U::lanes);
+            const int pair = int(at / limits::kPairSize);
+            const int unitLane = int(at % limits::kPairSize);
+            float* depth = tile.depth + at;
             uint16_t& pairWritten = vis.written[pair];
             F fx[steps];
             for (int step = 0; step < steps; ++step) fx[step] = columnAt[step] - refX;
