@@ -74,13 +74,23 @@ template <class A> struct XsimdLanes {
     static I loadI(const int32_t* p) { return I::load_aligned(p); }
     static void store(float* p, F v) { v.store_aligned(p); }
     static void storeu(float* p, F v) { v.store_unaligned(p); }
-    // The least lane (lanes holding NaN are left out: callers keep them out).
+    // The least lane, halving the vector down to one lane (lanes holding NaN are left out:
+    // callers keep them out; of +0 and -0 either may come back). Through memory and a scalar
+    // loop it was a fifth of the depth bounds' time on the teapot.
     static float hmin(F v) {
-        alignas(64) float lanes[size];
-        v.store_aligned(lanes);
-        float m = lanes[0];
-        for (int j = 1; j < size; ++j) m = lanes[j] < m ? lanes[j] : m;
-        return m;
+#if GZ_ISA_AVX512
+        const __m256 high = _mm256_castpd_ps(_mm512_extractf64x4_pd(_mm512_castps_pd(v), 1));
+        const __m256 m8 = _mm256_min_ps(_mm512_castps512_ps256(v), high);
+        __m128 m = _mm_min_ps(_mm256_castps256_ps128(m8), _mm256_extractf128_ps(m8, 1));
+#elif GZ_ISA_FMA
+        const __m256 m8 = v;
+        __m128 m = _mm_min_ps(_mm256_castps256_ps128(m8), _mm256_extractf128_ps(m8, 1));
+#else
+        __m128 m = v;
+#endif
+        m = _mm_min_ps(m, _mm_movehl_ps(m, m));
+        m = _mm_min_ss(m, _mm_shuffle_ps(m, m, 1));
+        return _mm_cvtss_f32(m);
     }
 };
 

@@ -23,6 +23,12 @@ struct Probe {
     // lightPhong on one fragment: n and v as given (not normalized), rgb in and out.
     void (*lightPhong)(const ShadeParams& sp, bool perspective, const float* n, const float* v,
                        float* rgb);
+    // hmin over the level's widest native lanes (Wide16, or Wide) and over Twice<Wide> (null
+    // where the level has none): the least of hminLanes (twiceLanes) floats at p.
+    float (*hmin)(const float* p);
+    int hminLanes;
+    float (*hminTwice)(const float* p);
+    int twiceLanes;
 };
 
 const Probe& baselineProbe();

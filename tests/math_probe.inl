@@ -23,6 +23,17 @@ void probeLightPhong(const ShadeParams& sp, bool perspective, const float* n, co
     else
         lightPhong<L, false>(sp, n[0], n[1], n[2], v[0], v[1], v[2], rgb[0], rgb[1], rgb[2]);
 }
+#if GZ_ISA_AVX512
+using Native = Wide16;
+float (*const probeHminTwice)(const float*) = nullptr;
+constexpr int kTwiceLanes = 0;
+#else
+using Native = Wide;
+float probeHminTwiceLanes(const float* p) { return Twice<Wide>::hmin(Twice<Wide>::loadu(p)); }
+float (*const probeHminTwice)(const float*) = &probeHminTwiceLanes;
+constexpr int kTwiceLanes = Twice<Wide>::size;
+#endif
+float probeHmin(const float* p) { return Native::hmin(Native::loadu(p)); }
 } // namespace
 
 } // namespace gz::GZ_ISA
@@ -39,7 +50,11 @@ const Probe& GZ_PROBE() {
                              &probePow,
                              &probePowInteger,
                              &probeNormalize3,
-                             &probeLightPhong};
+                             &probeLightPhong,
+                             &probeHmin,
+                             Native::size,
+                             probeHminTwice,
+                             kTwiceLanes};
     return probe;
 }
 } // namespace gz::mathprobe

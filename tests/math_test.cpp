@@ -17,6 +17,7 @@ namespace gz::mathtest {
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <bit>
 #include <cmath>
 #include <cstdio>
@@ -249,6 +250,39 @@ TEST_P(KernelMathAtIsa, ReciprocalsWithinTheirBound) {
     }
     std::printf("%s reciprocal: worst %.3g, reciprocal sqrt: worst %.3g (bound 2^-22 = %.3g)\n",
                 p.name, worst[0], worst[1], 0x1p-22);
+}
+
+// The lanes' horizontal minimum (simd/lanes.h hmin, by halving) is the least lane's value,
+// wherever that lane is: random depths-like values, infinities, equal lanes, and signed zeros
+// (either zero may come back; they compare equal).
+TEST_P(KernelMathAtIsa, HorizontalMinimumIsTheLeastLane) {
+    const mathprobe::Probe& p = GetParam();
+    std::mt19937 rng(7);
+    std::uniform_real_distribution<float> value(-1000.f, 1000.f);
+    const auto check = [](float (*hmin)(const float*), int lanes, std::mt19937& r,
+                          std::uniform_real_distribution<float>& dist) {
+        alignas(64) float v[16];
+        for (int trial = 0; trial < 2000; ++trial) {
+            for (int j = 0; j < lanes; ++j) v[j] = dist(r);
+            if (trial % 5 == 1) v[trial % lanes] = -INFINITY;
+            if (trial % 5 == 2)
+                for (int j = 0; j < lanes; ++j) v[j] = INFINITY;
+            if (trial % 5 == 3) v[trial % lanes] = -0.f, v[(trial + 1) % lanes] = 0.f;
+            if (trial % 5 == 4)
+                for (int j = 0; j < lanes; ++j) v[j] = float(j % 3);
+            const float expected = *std::min_element(v, v + lanes);
+            ASSERT_EQ(hmin(v), expected) << "trial " << trial;
+        }
+        // The least value in each lane in turn.
+        for (int at = 0; at < lanes; ++at) {
+            for (int j = 0; j < lanes; ++j) v[j] = float(100 + j);
+            v[at] = -5.f;
+            ASSERT_EQ(hmin(v), -5.f) << "lane " << at;
+        }
+    };
+    ASSERT_GE(p.hminLanes, 4);
+    check(p.hmin, p.hminLanes, rng, value);
+    if (p.hminTwice) check(p.hminTwice, p.twiceLanes, rng, value);
 }
 
 std::vector<mathprobe::Probe> probesThisCpuRuns() {
