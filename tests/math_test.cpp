@@ -267,7 +267,10 @@ TEST_P(KernelMathAtIsa, HorizontalMinimumIsTheLeastLane) {
             if (trial % 5 == 1) v[trial % lanes] = -INFINITY;
             if (trial % 5 == 2)
                 for (int j = 0; j < lanes; ++j) v[j] = INFINITY;
-            if (trial % 5 == 3) v[trial % lanes] = -0.f, v[(trial + 1) % lanes] = 0.f;
+            if (trial % 5 == 3) { // the zeros are the least lanes
+                for (int j = 0; j < lanes; ++j) v[j] = 1.f + float(j);
+                v[trial % lanes] = -0.f, v[(trial + 1) % lanes] = 0.f;
+            }
             if (trial % 5 == 4)
                 for (int j = 0; j < lanes; ++j) v[j] = float(j % 3);
             const float expected = *std::min_element(v, v + lanes);
