@@ -91,6 +91,20 @@ template <class L, ColorFormat Format> void flushQueue(FragmentQueue<L>& q) {
         lightQueued<L, Format, false>(q);
 }
 
+// Fetches the cache lines of pair `pair` of the next tile's planes (TileJob::nextDepth): one
+// pair's per pair this pass visits, so the next tile's 32 KiB (RGBA8) of misses overlap this
+// tile's lighting instead of stalling that tile's first writes (its lazy fill, its raster).
+// Measured against spreading them over the triangles' raster, and against none (sphere_8k 8%
+// slower at avx512; bench/README.md).
+template <ColorFormat Format> inline void prefetchNextTile(const TileJob& tile, int pair) {
+    if (tile.nextDepth == nullptr) return;
+    constexpr int kLine = 64 / sizeof(float), colorFloats = colorFloatsPerPair(Format);
+    static_assert(limits::kPairSize == kLine && colorFloats % kLine == 0, "whole lines a pair");
+    __builtin_prefetch(tile.nextDepth + pair * limits::kPairSize, 1, 3);
+    const float* color = tile.nextColor + pair * colorFloats;
+    for (int at = 0; at < colorFloats; at += kLine) __builtin_prefetch(color + at, 1, 3);
+}
+
 // Shades every pixel the pass wrote. Returns the fragments lit (Phong's).
 template <class L, ColorFormat Format>
 uint64_t shadeVisible(const TileJob& tile, const Visibility& vis) {
@@ -102,6 +116,7 @@ uint64_t shadeVisible(const TileJob& tile, const Visibility& vis) {
     Q queue;
     uint64_t lit = 0;
     for (int pair = 0; pair < limits::kPairsPerTile; ++pair) {
+        prefetchNextTile<Format>(tile, pair);
         const unsigned pairBits = vis.written[pair];
         if (pairBits == 0) continue;
         const int x = tile.x0 + pair % limits::kPairsPerTileRow * limits::kPairW;

@@ -57,6 +57,13 @@ FragmentCounts Frame::render(const Kernels& kernels, Bins& bins, tbb::task_arena
                                     {clearRgba_[0], clearRgba_[1], clearRgba_[2], clearRgba_[3]},
                                     clearDepth_,
                                     false};
+                        // The next tile with triangles, a few ahead at most (raster.h).
+                        for (size_t next = tile + 1; next < tiles() && next <= tile + 4; ++next)
+                            if (!bins.tile(next).empty()) {
+                                job.nextDepth = depth_.data() + next * kPixelsPerTile;
+                                job.nextColor = color_.data() + next * colorFloatsPerTile();
+                                break;
+                            }
                         const FragmentCounts counts = kernels.renderTile(job);
                         local.written += counts.written;
                         local.lit += counts.lit;

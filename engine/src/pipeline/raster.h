@@ -59,6 +59,11 @@ struct TileJob {
     // Draw every triangle, also those the depth test rejects at every pixel (raster.inl
     // DepthBounds skips them otherwise): for tests, the same bits either way.
     bool keepHidden;
+    // The planes of the tile likely drawn next on this thread (the next one with triangles), or
+    // null: the pass fetches their cache lines for writing as it goes (fragment.inl), so that
+    // tile's first writes do not wait on memory. A hint only: nothing reads them.
+    const float* nextDepth = nullptr;
+    const float* nextColor = nullptr;
 };
 
 // What a tile's rendering did: fragments written (covered, in the frame, passing the depth
