@@ -4,12 +4,16 @@
 //   gz_reference_compare SCENE.scene IMAGE.png [IMAGE.png ...] [--save N] [--reference OUT.png]
 //
 // Consumes: a scene script and 8-bit RGB(A) images of one of its frames (the first save, or the
-// N-th), as gzrender saved them. Produces: a line about the reference (its frame and how long it
-// took), then one line per image: how many pixels differ from the reference quantized as Gz saves
-// (gz::toUnorm8 of the reference's doubles converted to float), how many by more than 1/255 in
-// some channel (alpha included) and how many of those lie where the reference marks no close
-// call (an edge or a depth tie, reference.h), the largest difference in 1/255 steps, and the
-// PSNR over RGB (as tests/scenes.h `compare`, which reports 99 dB for no difference at all).
+// N-th), as gzrender saved them, or 32-bit float ones (an RGBA32F frame saved as EXR: they are
+// compared as the 8 bits an RGBA8 frame would hold, gz::toUnorm8, and as floats). Produces: a
+// line about the reference (its frame and how long it took), then one line per image: how many
+// pixels differ from the reference quantized as Gz saves (gz::toUnorm8 of the reference's
+// doubles converted to float), how many by more than 1/255 in some channel (alpha included)
+// and how many of those lie where the reference marks no close call (an edge or a depth tie,
+// reference.h), the largest difference in 1/255 steps, and the PSNR over RGB (as
+// tests/scenes.h `compare`, which reports 99 dB for no difference at all); for a float image
+// also the mean, RMS and largest absolute difference of its RGB from the reference's doubles,
+// over the pixels that are no close call.
 // --reference also writes the quantized reference image. Errors: one line on stderr, exit 1.
 //
 // The script is parsed by the engine's parser and walked with the facade's state semantics
@@ -281,9 +285,15 @@ void expand(Scene& scene, uint64_t& primitives) {
     scene.draws.clear();
 }
 
-// An image file as 8-bit RGBA, as stored (OpenImageIO would premultiply by alpha); a file of
-// 3 channels gets alpha 255.
-std::vector<uint8_t> readImage(const std::string& path, int width, int height) {
+// An image file as stored (OpenImageIO would premultiply by alpha): 8-bit RGBA, or, from a file of
+// 32-bit floats (an RGBA32F frame saved as EXR), its values as floats and as the 8 bits an
+// RGBA8 frame would hold (gz::toUnorm8). A file of 3 channels gets alpha 255 (1).
+struct ImageFile {
+    std::vector<uint8_t> rgba8;
+    std::vector<float> rgbaF; // empty for an 8-bit file
+};
+
+ImageFile readImage(const std::string& path, int width, int height) {
     OIIO::ImageSpec config;
     config.attribute("oiio:UnassociatedAlpha", 1);
     auto in = OIIO::ImageInput::open(path, &config);
@@ -293,22 +303,61 @@ std::vector<uint8_t> readImage(const std::string& path, int width, int height) {
         throw Error(path + ": the image is " + std::to_string(spec.width) + "x" +
                     std::to_string(spec.height) + ", the frame " + std::to_string(width) + "x" +
                     std::to_string(height));
-    if (spec.format != OIIO::TypeDesc::UINT8)
-        throw Error(path + ": expected 8 bits per channel, found " +
+    const bool floats = spec.format == OIIO::TypeDesc::FLOAT;
+    if (spec.format != OIIO::TypeDesc::UINT8 && !floats)
+        throw Error(path + ": expected 8 bits or 32-bit floats per channel, found " +
                     std::string(spec.format.c_str()));
     if (spec.nchannels != 3 && spec.nchannels != 4)
         throw Error(path + ": expected RGB or RGBA, found " + std::to_string(spec.nchannels) +
                     " channels");
     const size_t pixels = size_t(width) * height;
-    std::vector<uint8_t> pixelsIn(pixels * spec.nchannels);
-    if (!in->read_image(0, 0, 0, spec.nchannels, OIIO::TypeDesc::UINT8, pixelsIn.data()))
-        throw Error(path + ": cannot read: " + in->geterror());
+    const int channels = spec.nchannels;
+    ImageFile image;
+    image.rgba8.assign(pixels * 4, 255);
+    if (floats) {
+        std::vector<float> in32(pixels * channels);
+        if (!in->read_image(0, 0, 0, channels, OIIO::TypeDesc::FLOAT, in32.data()))
+            throw Error(path + ": cannot read: " + in->geterror());
+        image.rgbaF.assign(pixels * 4, 1.f);
+        for (size_t p = 0; p < pixels; ++p)
+            for (int c = 0; c < channels; ++c) image.rgbaF[p * 4 + c] = in32[p * channels + c];
+        for (size_t i = 0; i < image.rgbaF.size(); ++i)
+            image.rgba8[i] = gz::toUnorm8(image.rgbaF[i]);
+    } else {
+        std::vector<uint8_t> in8(pixels * channels);
+        if (!in->read_image(0, 0, 0, channels, OIIO::TypeDesc::UINT8, in8.data()))
+            throw Error(path + ": cannot read: " + in->geterror());
+        for (size_t p = 0; p < pixels; ++p)
+            for (int c = 0; c < channels; ++c) image.rgba8[p * 4 + c] = in8[p * channels + c];
+    }
     in->close();
-    if (spec.nchannels == 4) return pixelsIn;
-    std::vector<uint8_t> rgba(pixels * 4, 255);
-    for (size_t p = 0; p < pixels; ++p)
-        for (int c = 0; c < 3; ++c) rgba[p * 4 + c] = pixelsIn[p * 3 + c];
-    return rgba;
+    return image;
+}
+
+// How far a float image is from the reference's doubles, over RGB, at the pixels the reference
+// does not mark as close calls (an edge or a depth tie: there either triangle is right).
+struct FloatError {
+    double mean = 0, rms = 0, max = 0; // absolute
+    size_t pixels = 0;
+};
+FloatError floatError(const std::vector<float>& rgba, const gzref::Image& ref) {
+    FloatError e;
+    double sum = 0, squares = 0;
+    for (size_t p = 0; p < size_t(ref.width) * ref.height; ++p) {
+        if (ref.close[p]) continue;
+        ++e.pixels;
+        for (int c = 0; c < 3; ++c) {
+            const double d = std::fabs(double(rgba[p * 4 + c]) - ref.rgba[p * 4 + c]);
+            sum += d;
+            squares += d * d;
+            e.max = std::max(e.max, d);
+        }
+    }
+    if (e.pixels != 0) {
+        e.mean = sum / (3.0 * double(e.pixels));
+        e.rms = std::sqrt(squares / (3.0 * double(e.pixels)));
+    }
+    return e;
 }
 
 void writeImage(const std::string& path, int width, int height, const std::vector<uint8_t>& rgba) {
@@ -339,7 +388,7 @@ int run(int argc, char** argv) {
     if (!args.reference.empty()) writeImage(args.reference, ref.width, ref.height, ref8);
 
     // Read every image before printing anything: a bad one is an error, not a half report.
-    std::vector<std::vector<uint8_t>> images;
+    std::vector<ImageFile> images;
     for (const std::string& path : args.images)
         images.push_back(readImage(path, ref.width, ref.height));
 
@@ -347,11 +396,18 @@ int run(int argc, char** argv) {
                 script.file.c_str(), scene.saveLine, args.save, scene.savePath.c_str(), ref.width,
                 ref.height, scene.frame.draws.size(), (unsigned long long)primitives, seconds);
     for (size_t i = 0; i < images.size(); ++i) {
-        const gztest::Agreement a = gztest::compareBytes(images[i], ref);
+        const gztest::Agreement a = gztest::compareBytes(images[i].rgba8, ref);
         std::printf("%s: %zu pixels, %zu differ, %zu off by more than 1/255 (%zu not close), max "
-                    "%d/255, PSNR %.2f dB\n",
+                    "%d/255, PSNR %.2f dB",
                     args.images[i].c_str(), a.pixels, a.differ, a.offByMoreThanOne,
                     a.offAndNotClose, a.maxDifference, a.psnr);
+        if (!images[i].rgbaF.empty()) { // a float image: those of its 8 bits, then its floats
+            const FloatError e = floatError(images[i].rgbaF, ref);
+            std::printf("; floats, over the %zu pixels not close: mean |error| %.6e, RMS %.6e, "
+                        "max %.3g",
+                        e.pixels, e.mean, e.rms, e.max);
+        }
+        std::printf("\n");
     }
     return 0;
 }
