@@ -77,17 +77,21 @@ template <class A> struct XsimdLanes {
     // The least lane, halving the vector down to one lane (lanes holding NaN are left out:
     // callers keep them out; of +0 and -0 either may come back). Through memory and a scalar
     // loop it was a fifth of the depth bounds' time on the teapot.
+    // (By the lane count: each build instantiates only its own width.)
     static float hmin(F v) {
-#if GZ_ISA_AVX512
-        const __m256 high = _mm256_castpd_ps(_mm512_extractf64x4_pd(_mm512_castps_pd(v), 1));
-        const __m256 m8 = _mm256_min_ps(_mm512_castps512_ps256(v), high);
-        __m128 m = _mm_min_ps(_mm256_castps256_ps128(m8), _mm256_extractf128_ps(m8, 1));
-#elif GZ_ISA_FMA
-        const __m256 m8 = v;
-        __m128 m = _mm_min_ps(_mm256_castps256_ps128(m8), _mm256_extractf128_ps(m8, 1));
-#else
-        __m128 m = v;
-#endif
+        static_assert(size == 16 || size == 8 || size == 4, "a width hmin halves");
+        __m128 m;
+        if constexpr (size == 16) {
+            const __m512 v16 = v;
+            const __m256 high = _mm256_castpd_ps(_mm512_extractf64x4_pd(_mm512_castps_pd(v16), 1));
+            const __m256 m8 = _mm256_min_ps(_mm512_castps512_ps256(v16), high);
+            m = _mm_min_ps(_mm256_castps256_ps128(m8), _mm256_extractf128_ps(m8, 1));
+        } else if constexpr (size == 8) {
+            const __m256 m8 = v;
+            m = _mm_min_ps(_mm256_castps256_ps128(m8), _mm256_extractf128_ps(m8, 1));
+        } else {
+            m = v;
+        }
         m = _mm_min_ps(m, _mm_movehl_ps(m, m));
         m = _mm_min_ss(m, _mm_shuffle_ps(m, m, 1));
         return _mm_cvtss_f32(m);
