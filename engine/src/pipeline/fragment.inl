@@ -94,8 +94,8 @@ template <class L, ColorFormat Format> void flushQueue(FragmentQueue<L>& q) {
 // Fetches the cache lines of pair `pair` of the next tile's planes (TileJob::nextDepth): one
 // pair's per pair this pass visits, so the next tile's 32 KiB (RGBA8) of misses overlap this
 // tile's lighting instead of stalling that tile's first writes (its lazy fill, its raster).
-// Measured against spreading them over the triangles' raster, and against none (sphere_8k 8%
-// slower at avx512; bench/README.md).
+// Without them sphere_8k was 8% slower at avx512, and spreading them over the triangles' raster
+// instead was slower too (bench/README.md).
 template <ColorFormat Format> inline void prefetchNextTile(const TileJob& tile, int pair) {
     if (tile.nextDepth == nullptr) return;
     constexpr int kLine = 64 / sizeof(float), colorFloats = colorFloatsPerPair(Format);
